@@ -1,0 +1,173 @@
+//! Command line: `rkhs-mrac run SCENARIO.json [--out RESULT.json] [--series SERIES.csv]`.
+
+use crate::sim::{Scenario, run, series};
+use std::path::Path;
+use std::time::Instant;
+
+/// Usage text of `rkhs-mrac --help`.
+pub const HELP: &str = "\
+rkhs-mrac — quadcopter robust MRAC with an RKHS (Wendland-kernel) adaptive term
+
+USAGE:
+    rkhs-mrac run [SCENARIO.json] [--out RESULT.json] [--series SERIES.csv] [--series-every N]
+    rkhs-mrac --help | --version
+
+COMMANDS:
+    run     Simulate a scenario headless (SPEC §12 JSON; without a file, the built-in default
+            scenario: loop trajectory, sine disturbance, RKHS cube controller, 40 s at dt = 1 ms).
+            Prints the result JSON (scenario_file, complete scenario, static diagnostics, metrics;
+            SPEC §13) to stdout, or writes it to --out.
+
+OPTIONS (run):
+    --out FILE          Write the result JSON to FILE instead of stdout.
+    --series FILE       Also write the time series as CSV (one row per sample; SI units in the
+                        header names: t_s, r_x_m, v_x_mps, thrust_n, …).
+    --series-every N    Keep every N-th sample in the CSV (default 1: all K + 1 samples).
+
+EXIT STATUS:
+    0  the run completed — also when it diverged (metrics.finite = false, with nonfinite_at_s)
+    1  the scenario is invalid (the message names the field, e.g.
+       `rkhs.length_scale: must be > 0, got -1`) or a file could not be read or written
+    2  the command line is malformed
+";
+
+/// Runs the command line; returns the process exit code.
+pub fn main(args: Vec<String>) -> i32 {
+    match args.first().map(String::as_str) {
+        None | Some("-h" | "--help" | "help") => {
+            print!("{HELP}");
+            0
+        }
+        Some("-V" | "--version") => {
+            println!("rkhs-mrac {}", env!("CARGO_PKG_VERSION"));
+            0
+        }
+        Some("run") => match RunArgs::parse(&args[1..]) {
+            Ok(a) => match run_command(&a) {
+                Ok(()) => 0,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    1
+                }
+            },
+            Err(e) => usage_error(&e),
+        },
+        Some(other) => usage_error(&format!("unknown command `{other}`")),
+    }
+}
+
+fn usage_error(message: &str) -> i32 {
+    eprintln!("error: {message}\n\n{HELP}");
+    2
+}
+
+/// Arguments of `run`.
+#[derive(Debug, Default, PartialEq)]
+struct RunArgs {
+    scenario: Option<String>,
+    out: Option<String>,
+    series: Option<String>,
+    series_every: u64,
+}
+
+impl RunArgs {
+    fn parse(args: &[String]) -> Result<Self, String> {
+        let mut a = Self {
+            series_every: 1,
+            ..Self::default()
+        };
+        let mut it = args.iter();
+        while let Some(arg) = it.next() {
+            let mut value = |name: &str| {
+                it.next()
+                    .cloned()
+                    .ok_or_else(|| format!("{name} needs a value"))
+            };
+            match arg.as_str() {
+                "--out" | "-o" => a.out = Some(value("--out")?),
+                "--series" => a.series = Some(value("--series")?),
+                "--series-every" => {
+                    let v = value("--series-every")?;
+                    a.series_every = v
+                        .parse()
+                        .ok()
+                        .filter(|&n| n >= 1)
+                        .ok_or_else(|| format!("--series-every must be an integer ≥ 1, got {v}"))?;
+                }
+                s if s.starts_with('-') => return Err(format!("unknown option `{s}`")),
+                s if a.scenario.is_none() => a.scenario = Some(s.to_owned()),
+                s => return Err(format!("unexpected argument `{s}`")),
+            }
+        }
+        Ok(a)
+    }
+}
+
+/// Reads and validates a scenario file; errors name the file and the field.
+pub fn load_scenario(path: &str) -> Result<Scenario, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    Scenario::from_json(&text).map_err(|e| format!("{path}: {e}"))
+}
+
+/// The `scenario_file` field: the path as given, without a leading `./`.
+fn display_path(path: &str) -> String {
+    let p = Path::new(path);
+    p.strip_prefix("./").unwrap_or(p).display().to_string()
+}
+
+fn run_command(a: &RunArgs) -> Result<(), String> {
+    let (scenario, file) = match &a.scenario {
+        Some(path) => (load_scenario(path)?, display_path(path)),
+        None => (Scenario::default(), "builtin:default".to_owned()),
+    };
+    let origin = Instant::now();
+    let clock = || origin.elapsed().as_secs_f64();
+    let mut csv = a.series.as_ref().map(|_| series::header());
+    let mut sample = 0_u64;
+    let result = run(scenario, &file, clock, |sim| {
+        if let Some(csv) = csv.as_mut() {
+            if sample % a.series_every == 0 {
+                series::write_row(csv, sim.state(), sim.signals());
+            }
+            sample += 1;
+        }
+    })
+    .map_err(|e| format!("{file}: {e}"))?;
+    if let (Some(path), Some(csv)) = (&a.series, &csv) {
+        std::fs::write(path, csv).map_err(|e| format!("cannot write {path}: {e}"))?;
+    }
+    let json = result.to_json_pretty();
+    match &a.out {
+        Some(path) => {
+            std::fs::write(path, json + "\n").map_err(|e| format!("cannot write {path}: {e}"))?
+        }
+        None => println!("{json}"),
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(s: &[&str]) -> Vec<String> {
+        s.iter().map(|x| (*x).to_owned()).collect()
+    }
+
+    #[test]
+    fn run_arguments_parse() {
+        let a = RunArgs::parse(&args(&["s.json", "--out", "r.json", "--series-every", "10"]));
+        assert_eq!(
+            a,
+            Ok(RunArgs {
+                scenario: Some("s.json".into()),
+                out: Some("r.json".into()),
+                series: None,
+                series_every: 10,
+            })
+        );
+        assert!(RunArgs::parse(&args(&["--series"])).is_err());
+        assert!(RunArgs::parse(&args(&["--bogus"])).is_err());
+        assert!(RunArgs::parse(&args(&["--series-every", "0"])).is_err());
+    }
+}

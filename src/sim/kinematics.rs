@@ -1,0 +1,78 @@
+//! Frames and Euler-angle kinematics (SPEC §1–§2).
+//!
+//! Inertial frame North-East-Down, body z axis down, 3-2-1 Euler angles `η = [φ, θ, ψ]`.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// Rotation body → inertial, `R(φ,θ,ψ) = R_z(ψ) R_y(θ) R_x(φ)` (SPEC eq. 2.1).
+pub fn world_from_body(eta: &Vector3<f64>) -> Matrix3<f64> {
+    let (sf, cf) = eta.x.sin_cos();
+    let (st, ct) = eta.y.sin_cos();
+    let (sp, cp) = eta.z.sin_cos();
+    Matrix3::new(
+        cp * ct,
+        cp * st * sf - sp * cf,
+        cp * st * cf + sp * sf,
+        sp * ct,
+        sp * st * sf + cp * cf,
+        sp * st * cf - cp * sf,
+        -st,
+        ct * sf,
+        ct * cf,
+    )
+}
+
+/// Third column of `R`, the body z axis in the inertial frame: `R e3` (SPEC eq. 2.2).
+///
+/// Thrust `u1` acts along `−R e3`.
+pub fn body_z_in_world(eta: &Vector3<f64>) -> Vector3<f64> {
+    let (sf, cf) = eta.x.sin_cos();
+    let (st, ct) = eta.y.sin_cos();
+    let (sp, cp) = eta.z.sin_cos();
+    Vector3::new(cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf)
+}
+
+/// Euler-angle rates from body rates, `η̇ = Γ_J(φ,θ) ω` (SPEC eq. 2.3); singular at `|θ| = π/2`.
+pub fn euler_rates_from_body_rates(phi: f64, theta: f64) -> Matrix3<f64> {
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let tt = st / ct;
+    Matrix3::new(
+        1.0,
+        sf * tt,
+        cf * tt,
+        0.0,
+        cf,
+        -sf,
+        0.0,
+        sf / ct,
+        cf / ct,
+    )
+}
+
+/// Body rates from Euler-angle rates, `ω = J(φ,θ) η̇` with `J = Γ_J⁻¹` (SPEC eq. 2.4).
+pub fn body_rates_from_euler_rates(phi: f64, theta: f64) -> Matrix3<f64> {
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    Matrix3::new(1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_is_orthonormal_and_its_third_column_matches() {
+        let eta = Vector3::new(0.3, -0.2, 1.1);
+        let r = world_from_body(&eta);
+        assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-15);
+        assert!((r.column(2) - body_z_in_world(&eta)).norm() < 1e-16);
+    }
+
+    #[test]
+    fn rate_maps_are_inverse() {
+        let (phi, theta) = (0.4, -0.7);
+        let m = euler_rates_from_body_rates(phi, theta) * body_rates_from_euler_rates(phi, theta);
+        assert!((m - Matrix3::identity()).norm() < 1e-14, "Γ_J·J = {m}");
+    }
+}

@@ -1,0 +1,28 @@
+//! The headless simulation core: plant, disturbances, trajectories, outer and inner loops, the RKHS
+//! term, the closed loop, RK4, metrics and the scenario format of SPEC.md.
+//!
+//! Pure and deterministic: no UI or web dependency, no clock, no threads. The app, the CLI, the
+//! sweeps and the tests all drive [`simulation::Simulation`] or [`result::run`].
+
+pub mod closed_loop;
+pub mod disturbance;
+pub mod history;
+pub mod inner_loop;
+pub mod integrator;
+pub mod kinematics;
+pub mod lyapunov;
+pub mod metrics;
+pub mod outer_loop;
+pub mod plant;
+pub mod result;
+pub mod rkhs;
+pub mod scenario;
+pub mod series;
+pub mod simulation;
+pub mod thrust;
+pub mod trajectory;
+
+pub use metrics::{Metrics, StaticDiagnostics};
+pub use result::{RunResult, run};
+pub use scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
+pub use simulation::{ChangeError, Simulation, Status};

@@ -1,0 +1,63 @@
+//! The result file of one run (SPEC §13): scenario, static diagnostics, metrics.
+
+use super::metrics::{Metrics, StaticDiagnostics};
+use super::scenario::{Scenario, ScenarioError};
+use super::simulation::Simulation;
+use serde::{Deserialize, Serialize};
+
+/// `{"scenario_file", "scenario", "static", "metrics"}` (SPEC §13).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    /// Path of the scenario file relative to the repository root (or `builtin:default`).
+    pub scenario_file: String,
+    /// The complete scenario that ran (every field spelled out).
+    pub scenario: Scenario,
+    /// `‖PB‖₂`, `λ_min(Q)` and the §7.5 diagnostics.
+    #[serde(rename = "static")]
+    pub static_diagnostics: StaticDiagnostics,
+    /// The §13 metrics.
+    pub metrics: Metrics,
+}
+
+impl RunResult {
+    /// Pretty JSON.
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+}
+
+/// Runs a scenario to the end and assembles its result.
+///
+/// The core reads no clock: `clock()` returns seconds from any origin and only the integration
+/// loop is timed (set-up and diagnostics are not). `on_sample` sees every sample `x_k` with its
+/// signals, e.g. to write the time series; it runs inside the timed loop, so pass a no-op when
+/// timing matters.
+pub fn run(
+    scenario: Scenario,
+    scenario_file: &str,
+    mut clock: impl FnMut() -> f64,
+    mut on_sample: impl FnMut(&Simulation),
+) -> Result<RunResult, ScenarioError> {
+    let mut sim = Simulation::new(scenario)?;
+    let static_diagnostics = sim.static_diagnostics().clone();
+    let start = clock();
+    on_sample(&sim);
+    while sim.status().is_running() {
+        sim.step();
+        if !sim.status().is_diverged() {
+            on_sample(&sim);
+        }
+    }
+    let wall = clock() - start;
+    let horizon = sim.scenario().horizon_s;
+    let metrics = sim
+        .metrics()
+        .ok_or_else(|| ScenarioError::new(".", "the run did not end"))?
+        .with_wall_time(wall, horizon);
+    Ok(RunResult {
+        scenario_file: scenario_file.to_owned(),
+        scenario: sim.scenario().clone(),
+        static_diagnostics,
+        metrics,
+    })
+}

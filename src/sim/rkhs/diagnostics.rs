@@ -1,0 +1,145 @@
+//! Static diagnostics of a centre set over the velocity domain (SPEC §7.5): fill distance, power
+//! function, the dead-zone bound `d0` and the Gram spectrum. They do not affect the simulation.
+
+use super::RkhsTerm;
+use super::gram::{min_separation, symmetric_spectrum};
+use crate::sim::scenario::DiagnosticsConfig;
+use crate::sim::trajectory::Trajectory;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// The sampled velocity domain `X` of (7.8).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VelocityDomain {
+    /// Samples `v_u(m T_p / M)`, `m = 0…M−1` [m/s].
+    pub curve: Vec<Vector3<f64>>,
+    /// `G³` grid points of the box `Ω0` (x index slowest) [m/s].
+    pub grid: Vec<Vector3<f64>>,
+    /// Component-wise minimum of the curve samples [m/s].
+    pub box_lo: Vector3<f64>,
+    /// Component-wise maximum of the curve samples [m/s].
+    pub box_hi: Vector3<f64>,
+}
+
+impl VelocityDomain {
+    /// Samples the user velocity curve and the grid of its bounding box (SPEC eq. 7.8).
+    pub fn sample(trajectory: &Trajectory, config: &DiagnosticsConfig) -> Self {
+        let m = config.curve_samples.max(1) as usize;
+        let period = trajectory.period_s();
+        let curve: Vec<Vector3<f64>> = (0..m)
+            .map(|k| trajectory.at(k as f64 * period / m as f64).velocity_mps)
+            .collect();
+        let mut box_lo = curve[0];
+        let mut box_hi = curve[0];
+        for v in &curve {
+            box_lo = box_lo.inf(v);
+            box_hi = box_hi.sup(v);
+        }
+        let g = config.grid_per_axis.max(1) as usize;
+        let axis = |lo: f64, hi: f64, i: usize| {
+            if g == 1 { lo } else { lo + i as f64 * (hi - lo) / (g as f64 - 1.0) }
+        };
+        let mut grid = Vec::with_capacity(g * g * g);
+        for i in 0..g {
+            for j in 0..g {
+                for k in 0..g {
+                    grid.push(Vector3::new(
+                        axis(box_lo.x, box_hi.x, i),
+                        axis(box_lo.y, box_hi.y, j),
+                        axis(box_lo.z, box_hi.z, k),
+                    ));
+                }
+            }
+        }
+        Self {
+            curve,
+            grid,
+            box_lo,
+            box_hi,
+        }
+    }
+}
+
+/// The RKHS part of the §13 `static` object (field names as in SPEC §13).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RkhsDiagnostics {
+    /// `N`.
+    pub n_centers: usize,
+    /// `cond₂(K) = λ_max/λ_min`.
+    pub gram_condition_number: f64,
+    /// `λ_min(K)`.
+    pub gram_lambda_min: f64,
+    /// `λ_max(K)`.
+    pub gram_lambda_max: f64,
+    /// `min_{i≠j} ‖ξ_i − ξ_j‖` [m/s]; `null` when `N = 1`.
+    pub min_center_separation: Option<f64>,
+    /// `h_X = max_{x∈X} min_i ‖x − ξ_i‖` (7.9) [m/s].
+    pub fill_distance: f64,
+    /// The same over the curve samples only [m/s].
+    pub fill_distance_curve: f64,
+    /// `sup_{x∈X} P_N(x)` (7.10).
+    pub power_sup: f64,
+    /// The same over the curve samples only.
+    pub power_sup_curve: f64,
+    /// `d0 = 2 ‖PB‖₂ power_sup / λ_min(Q)` (7.11).
+    pub dead_zone_bound_d0: f64,
+    /// `Ω0` lower corner [m/s].
+    pub domain_box_lo: [f64; 3],
+    /// `Ω0` upper corner [m/s].
+    pub domain_box_hi: [f64; 3],
+}
+
+/// `max_x min_i ‖x − ξ_i‖` over the points (7.9).
+pub fn fill_distance<'a>(
+    points: impl IntoIterator<Item = &'a Vector3<f64>>,
+    centers: &[Vector3<f64>],
+) -> f64 {
+    points
+        .into_iter()
+        .map(|x| {
+            centers
+                .iter()
+                .map(|c| (x - c).norm_squared())
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+        })
+        .fold(0.0, f64::max)
+}
+
+impl RkhsTerm {
+    /// `sup P_N` over the points (7.10).
+    pub fn power_sup<'a>(&self, points: impl IntoIterator<Item = &'a Vector3<f64>>) -> f64 {
+        let mut active = Vec::new();
+        points
+            .into_iter()
+            .map(|x| self.power_function_squared(x, &mut active))
+            .fold(0.0, f64::max)
+            .sqrt()
+    }
+
+    /// All §7.5 diagnostics; `norm_pb = ‖PB‖₂` and `lambda_min_q = λ_min(Q)` come from the outer loop.
+    pub fn diagnostics(
+        &self,
+        domain: &VelocityDomain,
+        norm_pb: f64,
+        lambda_min_q: f64,
+    ) -> RkhsDiagnostics {
+        let (lo, hi) = symmetric_spectrum(&self.gram().matrix);
+        let all = || domain.grid.iter().chain(domain.curve.iter());
+        let power_sup = self.power_sup(all());
+        RkhsDiagnostics {
+            n_centers: self.len(),
+            gram_condition_number: hi / lo,
+            gram_lambda_min: lo,
+            gram_lambda_max: hi,
+            min_center_separation: min_separation(self.centers()),
+            fill_distance: fill_distance(all(), self.centers()),
+            fill_distance_curve: fill_distance(domain.curve.iter(), self.centers()),
+            power_sup,
+            power_sup_curve: self.power_sup(domain.curve.iter()),
+            dead_zone_bound_d0: 2.0 * norm_pb * power_sup / lambda_min_q,
+            domain_box_lo: domain.box_lo.into(),
+            domain_box_hi: domain.box_hi.into(),
+        }
+    }
+}

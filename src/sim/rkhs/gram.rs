@@ -1,0 +1,148 @@
+//! Gram matrix `K[i][j] = 𝔎(ξ_i, ξ_j)` and its inverse (SPEC §7.4).
+
+use super::kernel::kernel;
+use nalgebra::{DMatrix, Vector3};
+use std::fmt;
+
+/// Centres closer than this fraction of the length scale count as coincident.
+pub const COINCIDENT_FRACTION: f64 = 1e-9;
+
+/// Largest condition number accepted: beyond it `K⁻¹` has no correct digits worth adapting with.
+pub const MAX_CONDITION_NUMBER: f64 = 1e12;
+
+/// Why a set of centres cannot be used.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GramError {
+    /// Two centres (0-based indices) coincide; the Gram matrix is singular.
+    Coincident {
+        /// First centre.
+        i: usize,
+        /// Second centre.
+        j: usize,
+        /// Their distance [m/s].
+        distance: f64,
+    },
+    /// Cholesky failed: the Gram matrix is not numerically positive definite.
+    NotPositiveDefinite,
+    /// `cond₂(K)` exceeds [`MAX_CONDITION_NUMBER`].
+    IllConditioned {
+        /// `λ_max/λ_min`.
+        condition_number: f64,
+    },
+    /// No centres.
+    Empty,
+}
+
+impl fmt::Display for GramError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Coincident { i, j, distance } => write!(
+                f,
+                "centres {i} and {j} coincide (distance {distance:.3e} m/s): the Gram matrix is singular"
+            ),
+            Self::NotPositiveDefinite => {
+                write!(f, "the Gram matrix is not positive definite (Cholesky failed)")
+            }
+            Self::IllConditioned { condition_number } => write!(
+                f,
+                "the Gram matrix is too ill-conditioned (cond₂ = {condition_number:.3e} > {MAX_CONDITION_NUMBER:.0e}); move the centres apart or shorten the length scale"
+            ),
+            Self::Empty => write!(f, "at least one centre is needed"),
+        }
+    }
+}
+
+impl std::error::Error for GramError {}
+
+/// `K` and `K⁻¹` for a centre set.
+#[derive(Debug, Clone)]
+pub struct Gram {
+    /// `K` (N×N, symmetric).
+    pub matrix: DMatrix<f64>,
+    /// `K⁻¹` from the Cholesky factor solved against the identity, not symmetrised (SPEC §7.4).
+    /// Stored column-major, so column `j` (the weights of `k_j`) is contiguous.
+    pub inverse: DMatrix<f64>,
+}
+
+/// Smallest and largest eigenvalue of a symmetric matrix.
+pub fn symmetric_spectrum(m: &DMatrix<f64>) -> (f64, f64) {
+    let eig = m.clone().symmetric_eigen();
+    let lo = eig.eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = eig.eigenvalues.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (lo, hi)
+}
+
+impl Gram {
+    /// Builds `K` (7.7) and `K⁻¹`; refuses coincident centres and singular or ill-conditioned `K`.
+    ///
+    /// The condition check uses the Cholesky factor's diagonal as a cheap lower bound on `cond₂`
+    /// (`(max L_ii / min L_ii)² ≤ cond₂(K)`) so it never costs an eigen-decomposition.
+    pub fn new(centers: &[Vector3<f64>], length_scale: f64) -> Result<Self, GramError> {
+        let n = centers.len();
+        if n == 0 {
+            return Err(GramError::Empty);
+        }
+        if let Some((i, j, distance)) = closest_pair_below(centers, COINCIDENT_FRACTION * length_scale)
+        {
+            return Err(GramError::Coincident { i, j, distance });
+        }
+        let matrix = DMatrix::from_fn(n, n, |i, j| kernel(&centers[i], &centers[j], length_scale));
+        let chol = matrix
+            .clone()
+            .cholesky()
+            .ok_or(GramError::NotPositiveDefinite)?;
+        let l_diag = chol.l_dirty().diagonal();
+        let (lo, hi) = l_diag
+            .iter()
+            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &d| (lo.min(d), hi.max(d)));
+        let bound = (hi / lo).powi(2);
+        if !bound.is_finite() || bound > MAX_CONDITION_NUMBER {
+            return Err(GramError::IllConditioned {
+                condition_number: bound,
+            });
+        }
+        let inverse = chol.inverse();
+        if inverse.iter().any(|x| !x.is_finite()) {
+            return Err(GramError::NotPositiveDefinite);
+        }
+        Ok(Self { matrix, inverse })
+    }
+
+    /// Number of centres `N`.
+    pub fn len(&self) -> usize {
+        self.matrix.nrows()
+    }
+
+    /// Whether there are no centres (never true for a constructed `Gram`).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// The first pair of centres closer than `tolerance`, if any.
+pub fn closest_pair_below(
+    centers: &[Vector3<f64>],
+    tolerance: f64,
+) -> Option<(usize, usize, f64)> {
+    for i in 0..centers.len() {
+        for j in i + 1..centers.len() {
+            let d = (centers[i] - centers[j]).norm();
+            if d <= tolerance {
+                return Some((i, j, d));
+            }
+        }
+    }
+    None
+}
+
+/// `min_{i≠j} ‖ξ_i − ξ_j‖`, `None` for fewer than two centres.
+pub fn min_separation(centers: &[Vector3<f64>]) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for i in 0..centers.len() {
+        for j in i + 1..centers.len() {
+            let d = (centers[i] - centers[j]).norm();
+            best = Some(best.map_or(d, |b| b.min(d)));
+        }
+    }
+    best
+}

@@ -1,5 +1,26 @@
-//! `rkhs-mrac`: the command line (run a scenario headless).
+//! `rkhs-mrac` entry point: the only place that knows about native vs. web.
+//!
+//! Native: with no arguments (or `app`) it opens the visualiser; otherwise it is the command line
+//! (`rkhs-mrac --help`). Web: `trunk` builds this binary for wasm32 and starts the app in the page's
+//! canvas.
 
+#[cfg(not(target_arch = "wasm32"))]
 fn main() {
-    std::process::exit(rkhs_mrac::cli::main(std::env::args().skip(1).collect()));
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let wants_app = args.is_empty() || args[0] == "app";
+    #[cfg(feature = "app")]
+    if wants_app {
+        std::process::exit(rkhs_mrac::app::run_native(&args[args.len().min(1)..]));
+    }
+    #[cfg(not(feature = "app"))]
+    if wants_app {
+        eprintln!("this build has no visualiser (feature `app` is off); see `rkhs-mrac --help`");
+        std::process::exit(2);
+    }
+    std::process::exit(rkhs_mrac::cli::main(args));
+}
+
+#[cfg(target_arch = "wasm32")]
+fn main() {
+    rkhs_mrac::app::start_web();
 }

@@ -568,8 +568,21 @@ impl Scenario {
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
         let mut de = serde_json::Deserializer::from_str(text);
         let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            ScenarioError::new(path, strip_location(&e.inner().to_string()))
+            // serde_path_to_error writes "?" where no field is known (syntax errors).
+            let path = match e.path().to_string() {
+                p if p == "?" => ".".to_owned(),
+                p => p,
+            };
+            let mut message = strip_location(&e.inner().to_string());
+            // A fixed-length array given too many elements surfaces as "trailing characters".
+            if path != "." && message.starts_with("trailing characters") {
+                message = message.replacen(
+                    "trailing characters",
+                    "invalid length: too many elements for a fixed-length array",
+                    1,
+                );
+            }
+            ScenarioError::new(path, message)
         })?;
         de.end()
             .map_err(|e| ScenarioError::new(".", strip_location(&e.to_string())))?;

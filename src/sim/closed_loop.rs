@@ -6,6 +6,8 @@
 
 use super::disturbance::Disturbance;
 use super::inner_loop::{InnerLoop, gyroscopic_regressor};
+use super::integrator::ZeroBlocks;
+use super::kinematics::EulerTrig;
 use super::outer_loop::OuterLoop;
 use super::plant::Plant;
 use super::rkhs::{ActiveCenter, RkhsTerm};
@@ -13,6 +15,7 @@ use super::scenario::{ControllerKind, Scenario, ScenarioError};
 use super::thrust;
 use super::trajectory::Trajectory;
 use nalgebra::{Vector3, Vector6};
+use std::ops::Range;
 
 /// Offsets of the closed-loop state vector (SPEC §10.1); the length is `102 + 3N`.
 pub mod layout {
@@ -188,6 +191,8 @@ pub struct ClosedLoop {
     pub rkhs: Option<RkhsTerm>,
     /// `γ_N`.
     pub gamma_n: f64,
+    /// `(sin ψ_u, cos ψ_u)` of the constant yaw command.
+    yaw_sin_cos: (f64, f64),
 }
 
 #[inline]
@@ -248,6 +253,7 @@ impl ClosedLoop {
             controller,
             rkhs,
             gamma_n: scenario.rkhs.gamma,
+            yaw_sin_cos: scenario.trajectory.yaw_rad.sin_cos(),
         })
     }
 
@@ -269,10 +275,49 @@ impl ClosedLoop {
         }
     }
 
-    /// `ẋ = F(t, x)` in the order of SPEC §10.2; writes `dx` and returns the signals.
+    /// `ẋ = F(t, x)` in the order of SPEC §10.2; writes all of `dx` and returns the signals.
     ///
     /// Inside the dead zones every adaptive derivative is exactly 0 and `K⁻¹ k(v)` is not formed.
     pub fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64], ws: &mut Workspace) -> Signals {
+        let s = self.derivative_sparse(t, x, dx, ws);
+        let zero = Self::zero_blocks(&s);
+        for (b, range) in self.blocks().into_iter().enumerate() {
+            if zero & (1 << b) != 0 {
+                dx[range].fill(0.0);
+            }
+        }
+        s
+    }
+
+    /// The state partition used by the block-sparse integrator: plant and controller states
+    /// (always moving), outer gains `K̂_x, K̂_r, Θ̂`, inner gains, kernel weights `Θ̂_N`.
+    pub fn blocks(&self) -> Vec<Range<usize>> {
+        use layout::*;
+        vec![
+            0..ADAPTIVE,
+            KX.start..THETA.end,
+            KX_ROT.start..THETA_ROT.end,
+            THETA_N..self.state_len(),
+        ]
+    }
+
+    /// Blocks whose derivative is exactly zero for these signals: the outer gains and kernel
+    /// weights while `‖e‖ < d` (6.11), the inner gains while `‖e_ω‖ < d_rot` (9.11).
+    pub fn zero_blocks(s: &Signals) -> ZeroBlocks {
+        let outer = if s.adapt { 0 } else { 0b1010 };
+        let inner = if s.adapt_rot { 0 } else { 0b0100 };
+        outer | inner
+    }
+
+    /// [`ClosedLoop::derivative`] that leaves the blocks named by [`ClosedLoop::zero_blocks`]
+    /// unwritten (their derivative is exactly zero).
+    pub fn derivative_sparse(
+        &self,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Signals {
         use layout::*;
         debug_assert_eq!(x.len(), self.state_len());
         debug_assert_eq!(dx.len(), x.len());
@@ -332,17 +377,19 @@ impl ClosedLoop {
         let mu = mu_bl + mu_ad;
 
         // 4. Thrust and desired attitude (8.1)–(8.5).
-        let cmd = thrust::invert(
+        let cmd = thrust::invert_with_yaw_trig(
             &mu,
             outer.mass_estimate_kg,
             self.plant.gravity_mps2,
             self.trajectory.yaw_rad,
+            self.yaw_sin_cos,
         );
         let eta_d = cmd.attitude_rad;
 
         // 5. Inner loop (9.2)–(9.9).
         let inner = &self.inner;
-        let omega_cmd = inner.rate_command(&eta, &eta_c, &eta_c_dot);
+        let trig = EulerTrig::new(&eta);
+        let omega_cmd = inner.rate_command(&trig, &eta, &eta_c, &eta_c_dot);
         let r_cmd_rot = inner.command(&omega_c, &omega_c_dot);
         let omegadot_ref = inner.reference_acceleration(&omega_ref, &r_cmd_rot);
         let e_rot = omega - omega_ref;
@@ -358,15 +405,9 @@ impl ClosedLoop {
         let tau = tau_bl + tau_ad;
 
         // 6. Plant (3.1)–(3.4) with the state's angles.
-        let plant = self.plant.rates(
-            &v,
-            &eta,
-            &omega,
-            cmd.thrust_n,
-            &tau,
-            &f_dist,
-            &tau_dist,
-        );
+        let plant = self
+            .plant
+            .rates(&v, &trig, &omega, cmd.thrust_n, &tau, &f_dist, &tau_dist);
         put3(dx, R, &plant.position);
         put3(dx, V, &plant.velocity);
         put3(dx, ETA, &plant.euler);
@@ -398,18 +439,18 @@ impl ClosedLoop {
                 term.gram_weights(&ws.active, &mut ws.weights);
                 outer_into(&mut dx[THETA_N..], &ws.weights, &s_e, self.gamma_n);
             }
-        } else {
-            dx[KX.start..THETA.end].fill(0.0);
-            dx[THETA_N..].fill(0.0);
         }
         let adapt_rot = adapts && e_rot_norm >= inner.dead_zone;
         if adapt_rot {
             let s_w = inner.projected_error(&e_rot);
             outer_into(&mut dx[KX_ROT], omega.as_slice(), &s_w, -inner.gamma_x);
             outer_into(&mut dx[KR_ROT], r_cmd_rot.as_slice(), &s_w, -inner.gamma_r);
-            outer_into(&mut dx[THETA_ROT], phi_rot.as_slice(), &s_w, inner.gamma_theta);
-        } else {
-            dx[KX_ROT.start..THETA_ROT.end].fill(0.0);
+            outer_into(
+                &mut dx[THETA_ROT],
+                phi_rot.as_slice(),
+                &s_w,
+                inner.gamma_theta,
+            );
         }
 
         Signals {
@@ -443,4 +484,3 @@ impl ClosedLoop {
         }
     }
 }
-

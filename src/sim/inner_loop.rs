@@ -4,7 +4,7 @@
 //! Symbols ↔ fields: `I_est` ↔ `inertia_estimate_kgm2`, `k_η` ↔ `kp_attitude`, `k_ω` ↔ `kp_rate`,
 //! `k_iω` ↔ `ki_rate`, `d_rot` ↔ `dead_zone`, `P_rot` ↔ `p_rot`.
 
-use super::kinematics::body_rates_from_euler_rates;
+use super::kinematics::EulerTrig;
 use super::lyapunov;
 use super::scenario::{FilterConfig, InnerLoopConfig, ScenarioError};
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -35,7 +35,10 @@ impl CommandFilter {
         input: &Vector3<f64>,
     ) -> (Vector3<f64>, Vector3<f64>) {
         let w = self.omega_radps;
-        (*y_dot, (input - y) * (w * w) - y_dot * (2.0 * self.zeta * w))
+        (
+            *y_dot,
+            (input - y) * (w * w) - y_dot * (2.0 * self.zeta * w),
+        )
     }
 }
 
@@ -97,11 +100,12 @@ impl InnerLoop {
     /// `ω_cmd = J(φ, θ) [−k_η (η − η_c) + η̇_c]` with the vehicle's `φ, θ` (SPEC eq. 9.2).
     pub fn rate_command(
         &self,
+        trig: &EulerTrig,
         euler: &Vector3<f64>,
         euler_cmd: &Vector3<f64>,
         euler_cmd_dot: &Vector3<f64>,
     ) -> Vector3<f64> {
-        body_rates_from_euler_rates(euler.x, euler.y)
+        trig.body_rates_from_euler_rates()
             * (-(euler - euler_cmd) * self.kp_attitude + euler_cmd_dot)
     }
 

@@ -260,7 +260,7 @@ impl MetricsAccumulator {
         self.min_mg_minus_mu_z = self.min_mg_minus_mu_z.min(s.mg_minus_mu_z);
         self.max_abs_roll = self.max_abs_roll.max(x[layout::ETA].abs());
         self.max_abs_pitch = self.max_abs_pitch.max(x[layout::ETA + 1].abs());
-        self.max_abs_state = x.iter().fold(self.max_abs_state, |m, v| m.max(v.abs()));
+        self.max_abs_state = self.max_abs_state.max(max_abs(x));
     }
 
     /// Number of samples recorded.
@@ -330,6 +330,20 @@ impl MetricsAccumulator {
             normalized_run_time: None,
         }
     }
+}
+
+/// `max_i |x_i|` with four independent lanes (vectorisable; the state is finite when recorded).
+fn max_abs(x: &[f64]) -> f64 {
+    let mut lanes = [0.0_f64; 4];
+    let chunks = x.chunks_exact(4);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for (m, v) in lanes.iter_mut().zip(c) {
+            *m = m.max(v.abs());
+        }
+    }
+    let tail_max = tail.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    lanes.iter().fold(tail_max, |m, &v| m.max(v))
 }
 
 fn layout_r(x: &[f64]) -> nalgebra::Vector3<f64> {

@@ -2,7 +2,7 @@
 //!
 //! Rotor dynamics are not modelled; thrust `u1` and torque `τ` act instantly, unsaturated.
 
-use super::kinematics::{body_z_in_world, euler_rates_from_body_rates};
+use super::kinematics::EulerTrig;
 use super::scenario::PlantConfig;
 use nalgebra::Vector3;
 
@@ -44,7 +44,7 @@ impl Plant {
         }
     }
 
-    /// The plant right-hand side (SPEC eqs. 3.1–3.4):
+    /// The plant right-hand side (SPEC eqs. 3.1–3.4) at the state's Euler angles `euler`:
     ///
     /// * `ṙ = v` (3.1)
     /// * `m v̇ = −u1 R(η) e3 + m g e3 − D ⊙ (‖v‖ v) + F_dist` (3.2)
@@ -54,7 +54,7 @@ impl Plant {
     pub fn rates(
         &self,
         velocity_mps: &Vector3<f64>,
-        euler_rad: &Vector3<f64>,
+        euler: &EulerTrig,
         body_rates_radps: &Vector3<f64>,
         thrust_n: f64,
         torque_nm: &Vector3<f64>,
@@ -64,7 +64,7 @@ impl Plant {
         let v = velocity_mps;
         let w = body_rates_radps;
         let speed = v.norm();
-        let mut force = -body_z_in_world(euler_rad) * thrust_n
+        let mut force = -euler.body_z_in_world() * thrust_n
             - self.drag_kgpm.component_mul(&(v * speed))
             + force_dist_n;
         force.z += self.mass_kg * self.gravity_mps2;
@@ -72,7 +72,7 @@ impl Plant {
         PlantRates {
             position: *v,
             velocity: force / self.mass_kg,
-            euler: euler_rates_from_body_rates(euler_rad.x, euler_rad.y) * w,
+            euler: euler.euler_rates_from_body_rates() * w,
             body_rates: (torque_nm - gyro + torque_dist_nm).component_div(&self.inertia_kgm2),
         }
     }

@@ -131,7 +131,7 @@ impl Simulation {
         let n_steps = scenario.n_steps();
         let n = model.n_centers();
         let mut sim = Self {
-            rk4: Rk4::new(state.len()),
+            rk4: Rk4::with_blocks(model.blocks()),
             workspace: model.workspace(),
             metrics: MetricsAccumulator::new(n_steps, scenario.dt_s),
             history: History::new(n, DEFAULT_CAPACITY),
@@ -169,7 +169,12 @@ impl Simulation {
             workspace,
             ..
         } = self;
-        self.signals = rk4.prime(t, state, |t, x, dx| model.derivative(t, x, dx, workspace));
+        self.signals = rk4.prime(
+            t,
+            state,
+            |t, x, dx| model.derivative_sparse(t, x, dx, workspace),
+            ClosedLoop::zero_blocks,
+        );
     }
 
     fn record_sample(&mut self) {
@@ -193,11 +198,17 @@ impl Simulation {
             workspace,
             ..
         } = self;
-        rk4.advance(t, dt, state, |t, x, dx| {
-            model.derivative(t, x, dx, workspace)
-        });
+        rk4.advance(
+            t,
+            dt,
+            state,
+            |t, x, dx| model.derivative_sparse(t, x, dx, workspace),
+            ClosedLoop::zero_blocks,
+        );
         self.step += 1;
-        if let Some(bad) = self.state.iter().position(|x| !x.is_finite()) {
+        if !all_finite(&self.state)
+            && let Some(bad) = self.state.iter().position(|x| !x.is_finite())
+        {
             self.status = Status::Diverged {
                 t_s: self.time_s(),
                 reason: self.divergence_reason(bad),
@@ -212,21 +223,26 @@ impl Simulation {
         &self.status
     }
 
-    /// Names the non-finite component and the largest component of the last finite state.
+    /// Names the first non-finite component, the largest finite one, and the errors one step
+    /// earlier (the signals still describe the last finite state).
     fn divergence_reason(&self, bad: usize) -> String {
-        let value = self.state[bad];
-        let prev = self.rk4.last_state();
-        let largest = prev
+        let largest = self
+            .state
             .iter()
             .enumerate()
+            .filter(|(_, v)| v.is_finite())
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-            .map(|(i, v)| format!("; one step earlier the largest state was {} = {v:.3e}", layout::component_name(i)))
+            .map(|(i, v)| format!("; largest finite state {} = {v:.3e}", layout::component_name(i)))
             .unwrap_or_default();
         format!(
-            "state {} became {value}{largest} (|e| = {:.3e}, |e_rot| = {:.3e} rad/s)",
+            "state {} became {}{largest}; one step earlier ‖e‖ = {:.3e}, ‖e_ω‖ = {:.3e} rad/s, \
+             adaptation outer {} / inner {}",
             layout::component_name(bad),
+            self.state[bad],
             self.signals.e_norm,
-            self.signals.e_rot_norm
+            self.signals.e_rot_norm,
+            if self.signals.adapt { "on" } else { "off" },
+            if self.signals.adapt_rot { "on" } else { "off" },
         )
     }
 
@@ -312,9 +328,7 @@ impl Simulation {
     /// Weights of centre `i`: row `i` of `Θ̂_N` (one per output channel).
     pub fn center_weights(&self, i: usize) -> Option<[f64; 3]> {
         let at = layout::THETA_N + 3 * i;
-        self.state
-            .get(at..at + 3)
-            .map(|w| [w[0], w[1], w[2]])
+        self.state.get(at..at + 3).map(|w| [w[0], w[1], w[2]])
     }
 
     /// The §13 metrics: `None` while running; wall times are left for the caller to fill in.
@@ -413,6 +427,21 @@ impl Simulation {
         s.rkhs.custom.centers = centers.iter().map(|c| [c.x, c.y, c.z]).collect();
         self.apply(s)
     }
+}
+
+/// Whether every component is finite, in one pass the compiler can vectorise: `v · 0` is 0 for a
+/// finite `v` and NaN otherwise.
+fn all_finite(x: &[f64]) -> bool {
+    let mut acc = [0.0_f64; 4];
+    let chunks = x.chunks_exact(4);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v * 0.0;
+        }
+    }
+    let tail_sum: f64 = tail.iter().map(|v| v * 0.0).sum();
+    acc.iter().sum::<f64>() + tail_sum == 0.0
 }
 
 /// `‖PB‖₂`, `λ_min(Q)` and, for RKHS controllers, the §7.5 diagnostics of a model.

@@ -23,9 +23,25 @@ pub fn invert(
     gravity_mps2: f64,
     yaw_rad: f64,
 ) -> ThrustCommand {
+    invert_with_yaw_trig(
+        mu,
+        mass_estimate_kg,
+        gravity_mps2,
+        yaw_rad,
+        yaw_rad.sin_cos(),
+    )
+}
+
+/// [`invert`] with `(sin ψ_u, cos ψ_u)` precomputed (the yaw command is constant over a run).
+pub fn invert_with_yaw_trig(
+    mu: &Vector3<f64>,
+    mass_estimate_kg: f64,
+    gravity_mps2: f64,
+    yaw_rad: f64,
+    (s, c): (f64, f64),
+) -> ThrustCommand {
     let mg_minus_mu_z = mass_estimate_kg * gravity_mps2 - mu.z;
     let a = Vector3::new(-mu.x, -mu.y, mg_minus_mu_z);
-    let (s, c) = yaw_rad.sin_cos();
     let bx = c * a.x + s * a.y;
     let by = s * a.x - c * a.y;
     let theta = bx.atan2(a.z);

@@ -5,3 +5,5 @@
 pub mod sim;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
+#[cfg(feature = "app")]
+pub mod render;

@@ -20,6 +20,27 @@ pub struct RunResult {
 }
 
 impl RunResult {
+    /// Assembles the result of a simulation that has ended (finished or diverged), with the
+    /// caller's wall-clock time of its integration loop (SPEC §13). The static diagnostics come
+    /// from the simulation's cache, so compute them before timing the loop.
+    pub fn from_simulation(
+        sim: &mut Simulation,
+        scenario_file: &str,
+        wall_time_s: f64,
+    ) -> Result<Self, ScenarioError> {
+        let horizon = sim.scenario().horizon_s;
+        let metrics = sim
+            .metrics()
+            .ok_or_else(|| ScenarioError::new(".", "the run did not end"))?
+            .with_wall_time(wall_time_s, horizon);
+        Ok(Self {
+            scenario_file: scenario_file.to_owned(),
+            scenario: sim.scenario().clone(),
+            static_diagnostics: sim.static_diagnostics().clone(),
+            metrics,
+        })
+    }
+
     /// Pretty JSON.
     pub fn to_json_pretty(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
@@ -39,7 +60,8 @@ pub fn run(
     mut on_sample: impl FnMut(&Simulation),
 ) -> Result<RunResult, ScenarioError> {
     let mut sim = Simulation::new(scenario)?;
-    let static_diagnostics = sim.static_diagnostics().clone();
+    // Computed (and cached) before the clock starts: only the integration loop is timed.
+    sim.static_diagnostics();
     let start = clock();
     on_sample(&sim);
     while sim.status().is_running() {
@@ -49,15 +71,5 @@ pub fn run(
         }
     }
     let wall = clock() - start;
-    let horizon = sim.scenario().horizon_s;
-    let metrics = sim
-        .metrics()
-        .ok_or_else(|| ScenarioError::new(".", "the run did not end"))?
-        .with_wall_time(wall, horizon);
-    Ok(RunResult {
-        scenario_file: scenario_file.to_owned(),
-        scenario: sim.scenario().clone(),
-        static_diagnostics,
-        metrics,
-    })
+    RunResult::from_simulation(&mut sim, scenario_file, wall)
 }

@@ -2,7 +2,7 @@
 //! term, the closed loop, RK4, metrics and the scenario format of SPEC.md.
 //!
 //! Pure and deterministic: no UI or web dependency, no clock, no threads. The app, the CLI, the
-//! sweeps and the tests all drive [`simulation::Simulation`] or [`result::run`].
+//! sweeps ([`sweep`]) and the tests all drive [`simulation::Simulation`] or [`result::run`].
 
 pub mod closed_loop;
 pub mod disturbance;
@@ -19,6 +19,7 @@ pub mod rkhs;
 pub mod scenario;
 pub mod series;
 pub mod simulation;
+pub mod sweep;
 pub mod thrust;
 pub mod trajectory;
 

@@ -1,7 +1,9 @@
-//! Command line: `rkhs-mrac run SCENARIO.json [--out RESULT.json] [--series SERIES.csv]`.
+//! Command line: `rkhs-mrac run SCENARIO.json [--out RESULT.json] [--series SERIES.csv]` and
+//! `rkhs-mrac sweep SWEEP.json [--out DIR] [--jobs N]` (SPEC §15).
 
-use crate::sim::{Scenario, run, series};
-use std::path::Path;
+use crate::batch::{StderrProgress, default_jobs, run_sweep_to_dir, summary_table};
+use crate::sim::{Scenario, run, series, sweep};
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Usage text of `rkhs-mrac --help`.
@@ -10,6 +12,7 @@ rkhs-mrac — quadcopter robust MRAC with an RKHS (Wendland-kernel) adaptive ter
 
 USAGE:
     rkhs-mrac run [SCENARIO.json] [--out RESULT.json] [--series SERIES.csv] [--series-every N]
+    rkhs-mrac sweep SWEEP.json [--out DIR] [--jobs N]
     rkhs-mrac --help | --version
 
 COMMANDS:
@@ -17,6 +20,11 @@ COMMANDS:
             scenario: loop trajectory, sine disturbance, RKHS cube controller, 40 s at dt = 1 ms).
             Prints the result JSON (scenario_file, complete scenario, static diagnostics, metrics;
             SPEC §13) to stdout, or writes it to --out.
+    sweep   Run every point of a sweep (SPEC §15; format in docs/sweeps.md, examples in sweeps/:
+            a base scenario, overrides, and axes whose cartesian product gives the points) in
+            parallel. Writes one result JSON per point, summary.csv and a self-contained copy of
+            the sweep (sweep.json) to DIR; progress goes to stderr, and at the end a table
+            (label, finite, steady_state_error, fill_distance, normalized_run_time) to stdout.
 
 OPTIONS (run):
     --out FILE          Write the result JSON to FILE instead of stdout.
@@ -24,10 +32,17 @@ OPTIONS (run):
                         header names: t_s, r_x_m, v_x_mps, thrust_n, …).
     --series-every N    Keep every N-th sample in the CSV (default 1: all K + 1 samples).
 
+OPTIONS (sweep):
+    --out DIR           Output directory (default sweep-results/<sweep name>).
+    --jobs N            Worker threads (default: the available parallelism). Metrics do not
+                        depend on N; wall times do.
+
 EXIT STATUS:
-    0  the run completed — also when it diverged (metrics.finite = false, with nonfinite_at_s)
-    1  the scenario is invalid (the message names the field, e.g.
-       `rkhs.length_scale: must be > 0, got -1`) or a file could not be read or written
+    0  the run completed — also when it diverged (metrics.finite = false, with nonfinite_at_s);
+       for sweep: every point ran (diverged points are results, not errors)
+    1  the scenario or sweep is invalid (the message names the field, e.g.
+       `rkhs.length_scale: must be > 0, got -1`, `axes[0].path: unknown scenario field …`)
+       or a file could not be read or written
     2  the command line is malformed
 ";
 
@@ -44,6 +59,16 @@ pub fn main(args: Vec<String>) -> i32 {
         }
         Some("run") => match RunArgs::parse(&args[1..]) {
             Ok(a) => match run_command(&a) {
+                Ok(()) => 0,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    1
+                }
+            },
+            Err(e) => usage_error(&e),
+        },
+        Some("sweep") => match SweepArgs::parse(&args[1..]) {
+            Ok(a) => match sweep_command(&a) {
                 Ok(()) => 0,
                 Err(e) => {
                     eprintln!("error: {e}");
@@ -88,11 +113,10 @@ impl RunArgs {
                 "--series" => a.series = Some(value("--series")?),
                 "--series-every" => {
                     let v = value("--series-every")?;
-                    a.series_every = v
-                        .parse()
-                        .ok()
-                        .filter(|&n| n >= 1)
-                        .ok_or_else(|| format!("--series-every must be an integer ≥ 1, got {v}"))?;
+                    a.series_every =
+                        v.parse().ok().filter(|&n| n >= 1).ok_or_else(|| {
+                            format!("--series-every must be an integer ≥ 1, got {v}")
+                        })?;
                 }
                 s if s.starts_with('-') => return Err(format!("unknown option `{s}`")),
                 s if a.scenario.is_none() => a.scenario = Some(s.to_owned()),
@@ -100,6 +124,100 @@ impl RunArgs {
             }
         }
         Ok(a)
+    }
+}
+
+/// Arguments of `sweep`.
+#[derive(Debug, Default, PartialEq)]
+struct SweepArgs {
+    sweep: String,
+    out: Option<String>,
+    jobs: Option<usize>,
+}
+
+impl SweepArgs {
+    fn parse(args: &[String]) -> Result<Self, String> {
+        let mut sweep = None;
+        let mut a = Self::default();
+        let mut it = args.iter();
+        while let Some(arg) = it.next() {
+            let mut value = |name: &str| {
+                it.next()
+                    .cloned()
+                    .ok_or_else(|| format!("{name} needs a value"))
+            };
+            match arg.as_str() {
+                "--out" | "-o" => a.out = Some(value("--out")?),
+                "--jobs" | "-j" => {
+                    let v = value("--jobs")?;
+                    a.jobs = Some(
+                        v.parse()
+                            .ok()
+                            .filter(|&n| n >= 1)
+                            .ok_or_else(|| format!("--jobs must be an integer ≥ 1, got {v}"))?,
+                    );
+                }
+                s if s.starts_with('-') => return Err(format!("unknown option `{s}`")),
+                s if sweep.is_none() => sweep = Some(s.to_owned()),
+                s => return Err(format!("unexpected argument `{s}`")),
+            }
+        }
+        a.sweep =
+            sweep.ok_or("sweep needs a sweep file, e.g. `rkhs-mrac sweep sweeps/smoke.json`")?;
+        Ok(a)
+    }
+}
+
+fn sweep_command(a: &SweepArgs) -> Result<(), String> {
+    let spec = sweep::load_file(Path::new(&a.sweep)).map_err(|e| format!("{}: {e}", a.sweep))?;
+    let out_dir = a.out.as_ref().map_or_else(
+        || Path::new("sweep-results").join(spec.name()),
+        PathBuf::from,
+    );
+    let jobs = a.jobs.unwrap_or_else(default_jobs);
+    eprintln!(
+        "sweep {}: {} on {} -> {}",
+        spec.name(),
+        counted(spec.n_points(), "point"),
+        counted(jobs, "thread"),
+        out_dir.display()
+    );
+    let progress = StderrProgress::new();
+    let result = run_sweep_to_dir(&spec, &out_dir, jobs, |done| progress.report(done));
+    progress.finish();
+    let output = result.map_err(|e| format!("{}: {e}", a.sweep))?;
+    print!("{}", summary_table(&output.points, &output.results));
+    let diverged = output
+        .results
+        .iter()
+        .filter(|r| !r.metrics.is_finite())
+        .count();
+    println!(
+        "\n{} ({diverged} diverged) in {:.2} s wall time on {}.",
+        counted(output.points.len(), "point"),
+        output.wall_time_s,
+        counted(jobs, "thread"),
+    );
+    println!(
+        "Results: {} (one <index>_<label>.json per point, summary.csv, sweep.json)",
+        output.out_dir.display()
+    );
+    if !output.other_files.is_empty() {
+        println!(
+            "Note: {} other file(s) in {} were not written by this run (left from an earlier one?).",
+            output.other_files.len(),
+            output.out_dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// `1 point`, `3 points`.
+fn counted(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
     }
 }
 
@@ -126,7 +244,7 @@ fn run_command(a: &RunArgs) -> Result<(), String> {
     let mut sample = 0_u64;
     let result = run(scenario, &file, clock, |sim| {
         if let Some(csv) = csv.as_mut() {
-            if sample % a.series_every == 0 {
+            if sample.is_multiple_of(a.series_every) {
                 series::write_row(csv, sim.state(), sim.signals());
             }
             sample += 1;
@@ -156,7 +274,13 @@ mod tests {
 
     #[test]
     fn run_arguments_parse() {
-        let a = RunArgs::parse(&args(&["s.json", "--out", "r.json", "--series-every", "10"]));
+        let a = RunArgs::parse(&args(&[
+            "s.json",
+            "--out",
+            "r.json",
+            "--series-every",
+            "10",
+        ]));
         assert_eq!(
             a,
             Ok(RunArgs {
@@ -169,5 +293,24 @@ mod tests {
         assert!(RunArgs::parse(&args(&["--series"])).is_err());
         assert!(RunArgs::parse(&args(&["--bogus"])).is_err());
         assert!(RunArgs::parse(&args(&["--series-every", "0"])).is_err());
+    }
+
+    #[test]
+    fn sweep_arguments_parse() {
+        let a = SweepArgs::parse(&args(&["sweeps/smoke.json", "--out", "o", "--jobs", "2"]));
+        assert_eq!(
+            a,
+            Ok(SweepArgs {
+                sweep: "sweeps/smoke.json".into(),
+                out: Some("o".into()),
+                jobs: Some(2),
+            })
+        );
+        assert!(SweepArgs::parse(&args(&[])).is_err());
+        assert!(SweepArgs::parse(&args(&["s.json", "--jobs", "0"])).is_err());
+        assert!(SweepArgs::parse(&args(&["s.json", "--jobs"])).is_err());
+        assert!(SweepArgs::parse(&args(&["s.json", "t.json"])).is_err());
+        assert_eq!(main(args(&["sweep"])), 2);
+        assert_eq!(main(args(&["sweep", "--bogus", "s.json"])), 2);
     }
 }

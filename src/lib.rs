@@ -4,6 +4,8 @@
 
 pub mod sim;
 #[cfg(not(target_arch = "wasm32"))]
+pub mod batch;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 #[cfg(feature = "app")]
 pub mod render;

@@ -88,7 +88,7 @@ pub struct SweepOutput {
     pub spec_file: PathBuf,
     /// Files in the directory that this run did not write (left from an earlier run).
     pub other_files: Vec<PathBuf>,
-    /// Wall-clock time of the whole sweep [s].
+    /// Wall-clock time of the whole sweep (s), set-up and writing included.
     pub wall_time_s: f64,
 }
 
@@ -216,8 +216,8 @@ fn io_error(path: &Path, e: &std::io::Error) -> BatchError {
 
 /// Progress on stderr: on a terminal one redrawn line with a bar, points done/total, elapsed time
 /// and an estimate of the time left (from the steps done, so points with many centres — slower
-/// per step — make it optimistic); otherwise one plain line per finished point,
-/// `[3/36] n_per_axis=4,kind=sine: finite, sse=0.01234 (0.21 s)`.
+/// to set up and to step — make it optimistic), plus a line for each diverged point; otherwise
+/// one plain line per finished point, `[3/36] n_per_axis=4,kind=sine: finite, sse=0.01234 (0.21 s)`.
 #[derive(Debug)]
 pub struct StderrProgress {
     start: Instant,
@@ -247,7 +247,13 @@ impl StderrProgress {
         let _guard = self.lock.lock();
         let elapsed_s = self.start.elapsed().as_secs_f64();
         let line = if self.terminal {
-            format!("\r{}\x1b[K", bar_line(done, elapsed_s))
+            // A diverged point keeps a line of its own above the bar.
+            let diverged = if done.result.metrics.is_finite() {
+                String::new()
+            } else {
+                format!("\r{}\x1b[K\n", plain_line(done))
+            };
+            format!("{diverged}\r{}\x1b[K", bar_line(done, elapsed_s))
         } else {
             format!("{}\n", plain_line(done))
         };

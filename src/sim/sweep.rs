@@ -416,10 +416,8 @@ impl SweepSpec {
     }
 
     fn sets_name(&self) -> bool {
-        let touches = |p: &str| {
-            FieldPath::parse(p).is_ok_and(|p| p.segments().len() == 1 && p.as_str() == "name")
-        };
-        self.overrides.iter().any(|(p, _)| touches(p)) || self.axes.iter().any(|a| touches(&a.path))
+        self.overrides.iter().any(|(p, _)| p == "name")
+            || self.axes.iter().any(|a| a.path == "name")
     }
 
     /// Names the axis value or override behind a point that failed scenario validation.

@@ -9,6 +9,26 @@
 //! timed, as in `run`). The set-up of a point happens inside the `advance` call that starts it and
 //! is not bounded by the step budget (for `N` in the hundreds it takes a noticeable fraction of a
 //! second).
+//!
+//! The clock must be read when it is called (`std::time::Instant`, `performance.now()` on the web),
+//! not a time stamp frozen for the frame, or every stretch measures zero.
+//!
+//! ```
+//! use rkhs_mrac::sim::sweep::{IncrementalSweep, SweepSpec, SweepState};
+//!
+//! let text = r#"{"schema_version": 1, "name": "demo", "base": {"horizon_s": 0.5},
+//!                "axes": [{"path": "controller.kind", "values": ["mrac", "rkhs_cube"]}]}"#;
+//! let spec = SweepSpec::from_json(text)?;
+//! let mut sweep = IncrementalSweep::new(&spec)?;
+//! let origin = std::time::Instant::now();
+//! // One call per frame; draw the bar from the progress and the live run from `sweep.current()`.
+//! while sweep.advance(200, || origin.elapsed().as_secs_f64()).is_running() {}
+//! assert_eq!(*sweep.state(), SweepState::Finished);
+//! assert_eq!(sweep.results().len(), 2);
+//! let csv = sweep.summary_csv();
+//! # assert_eq!(csv.lines().count(), 3);
+//! # Ok::<(), rkhs_mrac::sim::ScenarioError>(())
+//! ```
 
 use super::{SweepPoint, SweepSpec, summary_csv};
 use crate::sim::{RunResult, ScenarioError, Simulation};

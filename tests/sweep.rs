@@ -10,7 +10,10 @@
 //! and empty cells where a field does not apply (a diverged run, an MRAC point's RKHS columns); a
 //! cancelled `IncrementalSweep` takes no further steps. Horizons are 1–2 s, so this runs in seconds.
 
-#![expect(clippy::expect_used, reason = "a test fails by panicking, with the message")]
+#![expect(
+    clippy::expect_used,
+    reason = "a test fails by panicking, with the message"
+)]
 
 use rkhs_mrac::batch::{PointDone, run_sweep, run_sweep_to_dir};
 use rkhs_mrac::sim::sweep::{

@@ -1,0 +1,294 @@
+//! The side panel: presets, controllers, disturbance, dead zone, kernel and layout parameters.
+//!
+//! Widgets edit copies of the settings and return [`Command`]s; nothing here changes the
+//! simulation directly. Ranges are those a user can sensibly explore; a value outside the
+//! scenario's rules (typed into a drag value) is refused by the workbench with a visible notice.
+
+use super::theme;
+use crate::egui;
+use crate::presets::Preset;
+use crate::sim::StaticDiagnostics;
+use crate::sim::scenario::{ControllerKind, DisturbanceKind};
+use crate::workbench::{Command, Settings};
+
+/// Largest cube lattice offered in the UI (`n³` centres); the core accepts up to 12³.
+pub const MAX_CUBE_N: u32 = 10;
+
+/// What the panel needs besides the settings.
+pub struct ControlsContext<'a> {
+    /// Static diagnostics of the focused controller (`None` while being recomputed).
+    pub diagnostics: Option<&'a StaticDiagnostics>,
+}
+
+/// Draws the side panel and returns the commands the user issued.
+pub fn controls_ui(
+    ui: &mut egui::Ui,
+    settings: &Settings,
+    cx: &ControlsContext<'_>,
+) -> Vec<Command> {
+    let mut commands = Vec::new();
+    presets_ui(ui, &mut commands);
+    ui.separator();
+    controllers_ui(ui, settings, &mut commands);
+    ui.separator();
+    disturbance_ui(ui, settings, &mut commands);
+    ui.separator();
+    dead_zone_ui(ui, settings, cx, &mut commands);
+    ui.separator();
+    kernel_ui(ui, settings, &mut commands);
+    commands
+}
+
+fn presets_ui(ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+    ui.heading("Presets");
+    ui.horizontal_wrapped(|ui| {
+        for p in Preset::ALL {
+            if ui
+                .button(p.label())
+                .on_hover_text(p.description())
+                .clicked()
+            {
+                commands.push(Command::ApplyPreset(p));
+            }
+        }
+    });
+}
+
+fn controllers_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>) {
+    ui.heading("Controllers");
+    ui.label("Fly side by side:");
+    ui.horizontal_wrapped(|ui| {
+        for kind in ControllerKind::ALL {
+            if kind == ControllerKind::RkhsCustom
+                && settings.scenario.rkhs.custom.centers.is_empty()
+            {
+                continue;
+            }
+            let mut on = settings.compare.contains(&kind);
+            let text = egui::RichText::new(theme::controller_label(kind))
+                .color(theme::controller_color(kind));
+            if ui.checkbox(&mut on, text).changed() {
+                commands.push(Command::SetCompared(kind, on));
+            }
+        }
+    });
+    let mut focus = settings.focus;
+    egui::ComboBox::from_label("Controller in detail")
+        .selected_text(theme::controller_label(focus))
+        .show_ui(ui, |ui| {
+            for kind in ControllerKind::ALL {
+                if kind == ControllerKind::RkhsCustom
+                    && settings.scenario.rkhs.custom.centers.is_empty()
+                {
+                    continue;
+                }
+                ui.selectable_value(&mut focus, kind, theme::controller_label(kind));
+            }
+        });
+    if focus != settings.focus {
+        commands.push(Command::SetFocus(focus));
+    }
+}
+
+fn disturbance_label(kind: DisturbanceKind) -> &'static str {
+    match kind {
+        DisturbanceKind::None => "None",
+        DisturbanceKind::Sine => "Sine (smooth)",
+        DisturbanceKind::Triangle => "Triangle (continuous)",
+        DisturbanceKind::Square => "Square (discontinuous)",
+    }
+}
+
+fn disturbance_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>) {
+    ui.heading("Disturbance");
+    let d = &settings.scenario.disturbance;
+    let mut kind = d.kind;
+    egui::ComboBox::from_label("Disturbance")
+        .selected_text(disturbance_label(kind))
+        .show_ui(ui, |ui| {
+            for k in DisturbanceKind::ALL {
+                ui.selectable_value(&mut kind, k, disturbance_label(k));
+            }
+        });
+    if kind != d.kind {
+        commands.push(Command::SetDisturbance(kind));
+    }
+    let amplitude = match d.kind {
+        DisturbanceKind::None => None,
+        DisturbanceKind::Sine => Some(d.sine.amplitude_n),
+        DisturbanceKind::Triangle => Some(d.triangle.amplitude_n),
+        DisturbanceKind::Square => Some(d.square.amplitude_n),
+    };
+    if let Some(mut a) = amplitude {
+        let r = ui.add(
+            egui::Slider::new(&mut a, 0.0..=2.0)
+                .text("Amplitude A")
+                .suffix(" N"),
+        );
+        if r.changed() {
+            commands.push(Command::SetDisturbanceAmplitude(a));
+        }
+    }
+    ui.label(
+        egui::RichText::new("f(t) acts on x, y and z (force axes [1, 1, 1]).")
+            .small()
+            .weak(),
+    );
+}
+
+fn dead_zone_ui(
+    ui: &mut egui::Ui,
+    settings: &Settings,
+    cx: &ControlsContext<'_>,
+    commands: &mut Vec<Command>,
+) {
+    ui.heading("Outer dead zone");
+    let mut d = settings.scenario.outer_loop.dead_zone;
+    let r = ui.add(
+        egui::Slider::new(&mut d, 0.0..=0.5)
+            .logarithmic(true)
+            .smallest_positive(1e-3)
+            .text("Dead zone d"),
+    );
+    if r.changed() {
+        commands.push(Command::SetDeadZone(d));
+    }
+    let rkhs = cx.diagnostics.and_then(|s| s.rkhs.as_ref());
+    match rkhs {
+        Some(r) => {
+            let text = format!("theory bound d0 = {:.3}", r.dead_zone_bound_d0);
+            let label = if d >= r.dead_zone_bound_d0 {
+                egui::RichText::new(format!("{text}  (d ≥ d0)"))
+            } else {
+                egui::RichText::new(format!("{text}  (d < d0: not guaranteed)"))
+                    .color(theme::WARNING)
+            };
+            ui.label(label).on_hover_text(
+                "d0 = 2‖PB‖₂ · sup P_N / λ_min(Q) (SPEC 7.11): the width above which robustness is \
+                 proven for this centre set. The thesis values do not satisfy it.",
+            );
+            ui.label(
+                egui::RichText::new(format!(
+                    "fill distance h = {:.3} m/s, sup P_N = {:.3}, cond(K) = {:.1}",
+                    r.fill_distance, r.power_sup, r.gram_condition_number
+                ))
+                .small()
+                .weak(),
+            );
+        }
+        None => {
+            let text = if cx.diagnostics.is_some() {
+                "d0 applies to the RKHS controllers"
+            } else {
+                "d0 = … (updating)"
+            };
+            ui.label(egui::RichText::new(text).weak());
+        }
+    }
+    ui.label(
+        egui::RichText::new("Adaptation runs while ‖e‖ ≥ d (SPEC 6.11).")
+            .small()
+            .weak(),
+    );
+}
+
+fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>) {
+    ui.heading("Kernel (RKHS)");
+    let r = &settings.scenario.rkhs;
+    let mut ell = r.length_scale;
+    if ui
+        .add(
+            egui::Slider::new(&mut ell, 0.1..=2.0)
+                .text("Length scale ℓ")
+                .suffix(" m/s"),
+        )
+        .changed()
+    {
+        commands.push(Command::SetLengthScale(ell));
+    }
+    let mut gamma = r.gamma;
+    if ui
+        .add(
+            egui::Slider::new(&mut gamma, 1.0..=1e7)
+                .logarithmic(true)
+                .text("Rate γ_N"),
+        )
+        .changed()
+    {
+        commands.push(Command::SetKernelGamma(gamma));
+    }
+
+    ui.label(egui::RichText::new("Cube lattice").strong());
+    let (mut n, mut spacing) = (r.cube.n_per_axis, r.cube.spacing);
+    let n_changed = ui
+        .add(egui::Slider::new(&mut n, 1..=MAX_CUBE_N).text("Centres per axis n"))
+        .on_hover_text("Changing n changes the number of centres: the cube run restarts.")
+        .changed();
+    let mut tie = ui
+        .ctx()
+        .data(|d| d.get_temp(egui::Id::unique("tie_spacing")).unwrap_or(true));
+    if ui
+        .checkbox(
+            &mut tie,
+            "Keep the extent 0.8 m/s (spacing = 0.8/(n−1), SPEC §15)",
+        )
+        .changed()
+    {
+        ui.ctx()
+            .data_mut(|d| d.insert_temp(egui::Id::unique("tie_spacing"), tie));
+    }
+    if n_changed && tie && n > 1 {
+        spacing = 0.8 / f64::from(n - 1);
+    }
+    let s_changed = ui
+        .add_enabled(
+            !tie || n == 1,
+            egui::Slider::new(&mut spacing, 0.02..=1.0)
+                .text("Spacing s")
+                .suffix(" m/s"),
+        )
+        .changed();
+    if n_changed || s_changed {
+        commands.push(Command::SetCube {
+            n_per_axis: n,
+            spacing,
+        });
+    }
+    ui.label(
+        egui::RichText::new(format!("N = {} centres", n.pow(3)))
+            .small()
+            .weak(),
+    );
+
+    ui.label(egui::RichText::new("Torus around the velocity curve").strong());
+    let t = &r.torus;
+    let (mut rings, mut per_ring, mut radius) = (t.n_rings, t.n_per_ring, t.radius);
+    let mut changed = ui
+        .add(egui::Slider::new(&mut rings, 1..=40).text("Rings"))
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut per_ring, 1..=12).text("Centres per ring"))
+        .changed();
+    changed |= ui
+        .add(
+            egui::Slider::new(&mut radius, 0.0..=0.4)
+                .text("Ring radius")
+                .suffix(" m/s"),
+        )
+        .changed();
+    if changed {
+        commands.push(Command::SetTorus {
+            n_rings: rings,
+            n_per_ring: per_ring,
+            radius,
+        });
+    }
+    ui.label(
+        egui::RichText::new(format!(
+            "N = {} centres. Drag a centre in the velocity view to move it (the layout becomes custom).",
+            rings * per_ring
+        ))
+        .small()
+        .weak(),
+    );
+}

@@ -1,0 +1,8 @@
+//! The app's widgets. Each `*_ui` function borrows what it shows and returns the commands the user
+//! issued; [`crate::workbench::Workbench::apply`] is where they take effect.
+
+pub mod controls;
+pub mod metrics_table;
+pub mod plots;
+pub mod theme;
+pub mod view3d;

@@ -1,0 +1,255 @@
+//! The real UI driven headless with egui_kittest (no GPU: the 3D views draw nothing, everything
+//! else is the app as users see it). Each test performs what a user does — pick a disturbance,
+//! move the dead-zone slider, pause, reset, choose a preset, drag a kernel centre — and checks that
+//! the simulations changed accordingly, not only the widgets.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use rkhs_mrac::app::{Persisted, RkhsMracApp};
+use rkhs_mrac::egui;
+use rkhs_mrac::egui::accesskit::Role;
+use rkhs_mrac::sim::{ControllerKind, DisturbanceKind};
+
+fn app() -> Harness<'static, RkhsMracApp> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_eframe(|_cc| RkhsMracApp::with_persisted(Persisted::default()));
+    h.run_steps(2);
+    h
+}
+
+fn pause(h: &mut Harness<'static, RkhsMracApp>) {
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    assert!(!h.state().workbench().settings().playing);
+}
+
+#[test]
+fn the_app_opens_flying_the_comparison() {
+    let mut h = app();
+    let t0 = h.state().workbench().time_s();
+    h.run_steps(10);
+    let wb = h.state().workbench();
+    assert!(wb.settings().playing);
+    assert!(wb.time_s() > t0, "time advances while playing");
+    let kinds: Vec<_> = wb.runs().iter().map(|r| r.kind).collect();
+    assert_eq!(
+        kinds,
+        [
+            ControllerKind::Mrac,
+            ControllerKind::RkhsCube,
+            ControllerKind::RkhsTorus
+        ]
+    );
+    assert_eq!(
+        wb.settings().scenario.outer_loop.dead_zone,
+        0.02,
+        "learning-visible preset"
+    );
+    assert!(
+        h.query_by_label("Thesis table (d = 0.2)").is_some(),
+        "table preset one click away"
+    );
+}
+
+#[test]
+fn choosing_a_disturbance_switches_every_run_live() {
+    let mut h = app();
+    pause(&mut h);
+    let t = h.state().workbench().time_s();
+    h.get_by_role_and_label(Role::ComboBox, "Disturbance")
+        .click();
+    h.run_steps(2);
+    h.get_by_label("Square (discontinuous)").click();
+    h.run_steps(2);
+    let wb = h.state().workbench();
+    assert_eq!(
+        wb.settings().scenario.disturbance.kind,
+        DisturbanceKind::Square
+    );
+    for run in wb.runs() {
+        assert_eq!(
+            run.sim.scenario().disturbance.kind,
+            DisturbanceKind::Square,
+            "{:?}",
+            run.kind
+        );
+        assert_eq!(run.sim.time_s(), t, "live change, no restart");
+    }
+}
+
+#[test]
+fn dead_zone_slider_changes_the_width_in_every_run() {
+    let mut h = app();
+    pause(&mut h);
+    h.get_by_role_and_label(Role::Slider, "Dead zone d")
+        .set_value_accesskit(0.1);
+    h.run_steps(2);
+    let wb = h.state().workbench();
+    assert!((wb.settings().scenario.outer_loop.dead_zone - 0.1).abs() < 1e-9);
+    for run in wb.runs() {
+        assert!(
+            (run.sim.model().outer.dead_zone - 0.1).abs() < 1e-9,
+            "{:?}",
+            run.kind
+        );
+    }
+}
+
+#[test]
+fn pause_stops_time_and_reset_restarts() {
+    let mut h = app();
+    h.run_steps(20);
+    pause(&mut h);
+    let t = h.state().workbench().time_s();
+    assert!(t > 0.0);
+    h.run_steps(10);
+    assert_eq!(h.state().workbench().time_s(), t, "paused");
+    h.get_by_label("Step 10 ms").click();
+    h.run_steps(1);
+    assert!((h.state().workbench().time_s() - (t + 0.01)).abs() < 1e-9);
+    h.get_by_label("Reset").click();
+    h.run_steps(1);
+    let wb = h.state().workbench();
+    assert_eq!(wb.time_s(), 0.0);
+    assert!(wb.runs().iter().all(|r| r.sim.step_index() == 0));
+    h.get_by_label("Play").click();
+    h.run_steps(5);
+    assert!(h.state().workbench().time_s() > 0.0);
+}
+
+#[test]
+fn thesis_preset_sets_the_table_dead_zone_and_restarts() {
+    let mut h = app();
+    h.run_steps(10);
+    h.get_by_label("Thesis table (d = 0.2)").click();
+    h.run_steps(1);
+    let wb = h.state().workbench();
+    assert_eq!(wb.settings().scenario.outer_loop.dead_zone, 0.2);
+    assert!(
+        wb.runs()
+            .iter()
+            .all(|r| r.sim.model().outer.dead_zone == 0.2)
+    );
+    assert!(wb.time_s() < 0.1, "restarted, t = {}", wb.time_s());
+}
+
+#[test]
+fn dragging_a_centre_moves_it_and_rebuilds_the_gram_matrix() {
+    let mut h = app();
+    pause(&mut h);
+    let wb = h.state().workbench();
+    assert_eq!(wb.settings().focus, ControllerKind::RkhsCube);
+    let before = wb.focused().expect("focus").sim.centers().to_vec();
+    let k_before = wb
+        .focused()
+        .expect("focus")
+        .sim
+        .model()
+        .rkhs
+        .as_ref()
+        .expect("rkhs")
+        .gram()
+        .matrix
+        .clone();
+    // Centre 13 is the lattice centre (the origin); pick a corner one that is not hidden.
+    let index = 26;
+    let start = h.state().center_screen_pos(index).expect("centre visible");
+    let end = start + egui::vec2(-60.0, 30.0);
+    h.hover_at(start);
+    h.run_steps(1);
+    h.drag_at(start);
+    h.run_steps(1);
+    for k in 1..=10 {
+        h.hover_at(start + (end - start) * (k as f32 / 10.0));
+        h.run_steps(1);
+    }
+    h.drop_at(end);
+    h.run_steps(2);
+    let wb = h.state().workbench();
+    let run = wb.focused().expect("focus");
+    assert_eq!(
+        run.kind,
+        ControllerKind::RkhsCustom,
+        "a dragged cube becomes a custom layout"
+    );
+    let after = run.sim.centers();
+    assert_eq!(after.len(), before.len());
+    let moved = (after[index] - before[index]).norm();
+    assert!(moved > 0.05, "centre moved by {moved} m/s");
+    for i in (0..before.len()).filter(|&i| i != index) {
+        assert_eq!(after[i], before[i], "centre {i} stays");
+    }
+    let k_after = &run.sim.model().rkhs.as_ref().expect("rkhs").gram().matrix;
+    assert!(
+        k_after[(index, 25)] != k_before[(index, 25)],
+        "Gram row of the moved centre rebuilt"
+    );
+    // The centre follows the pointer: it is drawn where the drag ended.
+    let drawn = h.state().center_screen_pos(index).expect("visible");
+    assert!(
+        drawn.distance(end) < 3.0,
+        "drawn at {drawn:?}, pointer released at {end:?}"
+    );
+}
+
+#[test]
+fn dragging_elsewhere_orbits_the_camera_without_moving_centres() {
+    let mut h = app();
+    pause(&mut h);
+    let rect = h.state().velocity_view_rect().expect("drawn");
+    let camera_before = h.state().cameras().velocity.clone();
+    let centers_before = h
+        .state()
+        .workbench()
+        .focused()
+        .expect("focus")
+        .sim
+        .centers()
+        .to_vec();
+    let start = rect.left_top() + egui::vec2(20.0, rect.height() - 20.0);
+    h.drag_at(start);
+    h.run_steps(1);
+    for k in 1..=5 {
+        h.hover_at(start + egui::vec2(15.0 * k as f32, 0.0));
+        h.run_steps(1);
+    }
+    h.drop_at(start + egui::vec2(75.0, 0.0));
+    h.run_steps(1);
+    assert_ne!(
+        h.state().cameras().velocity,
+        camera_before,
+        "the camera orbited"
+    );
+    assert_eq!(
+        h.state()
+            .workbench()
+            .focused()
+            .expect("focus")
+            .sim
+            .centers(),
+        &centers_before[..]
+    );
+}
+
+#[test]
+fn edited_settings_survive_a_restart() {
+    let mut h = app();
+    pause(&mut h);
+    h.get_by_role_and_label(Role::Slider, "Dead zone d")
+        .set_value_accesskit(0.05);
+    h.run_steps(2);
+    let saved = serde_json::to_string(&h.state().persisted()).expect("serialises");
+    let restored: Persisted = serde_json::from_str(&saved).expect("parses");
+    let h2 = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_eframe(move |_cc| RkhsMracApp::with_persisted(restored));
+    let wb = h2.state().workbench();
+    assert!((wb.settings().scenario.outer_loop.dead_zone - 0.05).abs() < 1e-9);
+    assert!(
+        wb.runs()
+            .iter()
+            .all(|r| (r.sim.model().outer.dead_zone - 0.05).abs() < 1e-9)
+    );
+    assert_eq!(h2.state().cameras(), h.state().cameras());
+}

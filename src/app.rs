@@ -10,6 +10,7 @@ use crate::egui;
 use crate::sim::{ControllerKind, StaticDiagnostics, Status};
 use crate::ui::controls::{ControlsContext, controls_ui};
 use crate::ui::view3d::{CenterInteraction, ViewCameras, position_view_ui, velocity_view_ui};
+use crate::ui::export::{ExportState, export_menu_ui, startup_scenario};
 use crate::ui::{metrics_table, plots, theme};
 use crate::workbench::{Command, Level, SPEED_RANGE, Settings, Workbench};
 use serde::{Deserialize, Serialize};
@@ -104,6 +105,8 @@ pub struct RkhsMracApp {
     cameras: ViewCameras,
     centers: CenterInteraction,
     diagnostics: Option<StaticDiagnostics>,
+    io: ExportState,
+    plots_rect: Option<egui::Rect>,
     stats: FrameStats,
     /// Native `--frame-report S`: print frame statistics after `S` seconds and quit.
     report_after_s: Option<f64>,
@@ -123,7 +126,14 @@ impl RkhsMracApp {
             .storage
             .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
             .unwrap_or_default();
-        Self::with_persisted(persisted)
+        let mut app = Self::with_persisted(persisted);
+        // A shared link's scenario takes precedence over the saved one.
+        match startup_scenario() {
+            Some(Ok(scenario)) => app.apply(Command::LoadScenario(Box::new(scenario))),
+            Some(Err(e)) => log::warn!("the shared link's scenario is unusable: {e}"),
+            None => {}
+        }
+        app
     }
 
     /// The app from explicit persisted state (tests; a fresh start uses `Persisted::default()`).
@@ -133,6 +143,8 @@ impl RkhsMracApp {
             cameras: persisted.cameras,
             centers: CenterInteraction::default(),
             diagnostics: None,
+            io: ExportState::default(),
+            plots_rect: None,
             stats: FrameStats::default(),
             report_after_s: None,
             started: Instant::now(),
@@ -213,6 +225,8 @@ impl RkhsMracApp {
     fn top_bar_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
         ui.horizontal_wrapped(|ui| {
             ui.strong("rkhs-mrac");
+            ui.separator();
+            commands.extend(export_menu_ui(ui, &mut self.io, &self.workbench));
             ui.separator();
             let playing = self.workbench.settings().playing;
             if ui.button(if playing { "Pause" } else { "Play" }).clicked() {
@@ -420,6 +434,7 @@ impl eframe::App for RkhsMracApp {
         if dismiss {
             self.workbench.dismiss_notice();
         }
+        commands.extend(self.io.poll(ui.ctx(), self.plots_rect, &self.workbench));
         for c in commands {
             self.apply(c);
         }

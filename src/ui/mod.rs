@@ -2,6 +2,7 @@
 //! issued; [`crate::workbench::Workbench::apply`] is where they take effect.
 
 pub mod controls;
+pub mod export;
 pub mod metrics_table;
 pub mod plots;
 pub mod theme;

@@ -5,12 +5,14 @@
 //! pans (secondary, middle or shift + primary); the wheel zooms.
 //!
 //! `cargo run --example render_demo`. `RENDER_DEMO_EXTRA_SEGMENTS=N` starts with N extra random
-//! segments per view (a load test; also adjustable in the side panel).
+//! segments per view (a load test; also adjustable in the side panel); `RENDER_DEMO_MSAA=4` turns
+//! on 4× multisampling, which the renderer must be told about (`render::install_with`).
 
 #[cfg(feature = "app")]
 fn main() -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: eframe::egui::ViewportBuilder::default().with_inner_size([1200.0, 720.0]),
+        multisampling: demo::env_or("RENDER_DEMO_MSAA", 0),
         ..Default::default()
     };
     eframe::run_native(
@@ -54,12 +56,17 @@ mod demo {
         pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
             let gpu = cc.wgpu_render_state.is_some();
             if let Some(render_state) = &cc.wgpu_render_state {
-                render::install(render_state);
+                // The pass must match eframe's: `multisampling` as set in `main`.
+                let msaa_samples = u32::from(env_or::<u16>("RENDER_DEMO_MSAA", 0));
+                render::install_with(
+                    render_state,
+                    render::PassConfig {
+                        msaa_samples,
+                        ..Default::default()
+                    },
+                );
             }
-            let extra_segments = std::env::var("RENDER_DEMO_EXTRA_SEGMENTS")
-                .ok()
-                .and_then(|s| s.parse().ok())
-                .unwrap_or(0);
+            let extra_segments = env_or("RENDER_DEMO_EXTRA_SEGMENTS", 0);
             Self {
                 position_camera: OrbitCamera::ned([0.0, 0.0, -1.5], 9.0),
                 velocity_camera: OrbitCamera::ned([0.0, 0.0, 0.0], 6.0),
@@ -70,6 +77,14 @@ mod demo {
                 scene_cpu_ms: 0.0,
             }
         }
+    }
+
+    /// The environment variable `name` parsed, or `default`.
+    pub fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
+        std::env::var(name)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(default)
     }
 
     /// Helix angle of sample `i` of `n` [rad].

@@ -10,8 +10,7 @@ use std::collections::HashMap;
 use eframe::egui::{self, epaint::ViewportInPixels};
 use eframe::egui_wgpu::{self, wgpu};
 
-use super::pipeline::Pipelines;
-use super::pipeline::{PointInstance, SegmentInstance, Uniforms};
+use super::pipeline::{Pipelines, PointInstance, SegmentInstance, Uniforms};
 
 /// A view unused for this many frames has its buffers freed (they are recreated on demand).
 const EVICT_AFTER_FRAMES: u64 = 600;
@@ -147,7 +146,9 @@ pub(crate) struct SceneCallback {
     pub rect: egui::Rect,
     /// World → clip for the rect's aspect ratio, column-major.
     pub view_proj: [[f32; 4]; 4],
+    /// Segment instances, drawn first.
     pub segments: Vec<SegmentInstance>,
+    /// Point instances, drawn over the segments.
     pub points: Vec<PointInstance>,
     /// egui's frame counter when the callback was made, for evicting unused views.
     pub frame_nr: u64,
@@ -254,5 +255,69 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         view.segments
             .draw(render_pass, &resources.pipelines.segments);
         view.points.draw(render_pass, &resources.pipelines.points);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Uniform set-up: the rect → viewport mapping is affine and exact up to `f32` rounding
+    //! (tolerance 1e-5 in NDC, i.e. far below a pixel).
+
+    use super::*;
+
+    fn callback(rect: egui::Rect) -> SceneCallback {
+        SceneCallback {
+            view_id: egui::Id::unique("test_view"),
+            rect,
+            view_proj: [[0.0; 4]; 4],
+            segments: Vec::new(),
+            points: Vec::new(),
+            frame_nr: 0,
+        }
+    }
+
+    /// Viewport NDC of rect NDC `ndc` under `u`.
+    fn viewport_ndc(u: &Uniforms, ndc: [f32; 2]) -> [f32; 2] {
+        [
+            ndc[0] * u.ndc_scale[0] + u.ndc_offset[0],
+            ndc[1] * u.ndc_scale[1] + u.ndc_offset[1],
+        ]
+    }
+
+    #[test]
+    fn a_rect_inside_the_screen_maps_to_its_viewport_unchanged() {
+        let rect = egui::Rect::from_min_max(egui::pos2(10.0, 20.0), egui::pos2(110.0, 70.0));
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [800, 600],
+            pixels_per_point: 2.0,
+        };
+        let u = callback(rect).uniforms(&screen);
+        assert_eq!(u.rect_size_px, [200.0, 100.0]);
+        assert_eq!(u.ndc_scale, [1.0, 1.0]);
+        assert_eq!(u.ndc_offset, [0.0, 0.0]);
+        assert_eq!(u.pixels_per_point, 2.0);
+    }
+
+    #[test]
+    fn a_rect_sticking_out_of_the_screen_is_cropped_not_squeezed() {
+        // 200 × 100 px rect whose left 50 px and bottom 20 px are off a 400 × 300 px screen.
+        let rect = egui::Rect::from_min_max(egui::pos2(-50.0, 220.0), egui::pos2(150.0, 320.0));
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [400, 300],
+            pixels_per_point: 1.0,
+        };
+        let u = callback(rect).uniforms(&screen);
+        // The clamped viewport is x ∈ [0, 150], y ∈ [220, 300] (80 px tall).
+        let expect = |ndc: [f32; 2], want: [f32; 2]| {
+            let got = viewport_ndc(&u, ndc);
+            let error = (got[0] - want[0]).abs().max((got[1] - want[1]).abs());
+            assert!(error < 1e-5, "rect NDC {ndc:?} → {got:?}, want {want:?}");
+        };
+        // Rect's right edge is the viewport's right edge; its left edge lies 50 px beyond the
+        // viewport's left edge: 2·(−50)/150 − 1.
+        expect([1.0, 1.0], [1.0, 1.0]);
+        expect([-1.0, 1.0], [-1.0 - 100.0 / 150.0, 1.0]);
+        // Rect's bottom edge lies 20 px below the viewport's: −1 − 2·20/80.
+        expect([1.0, -1.0], [1.0, -1.5]);
     }
 }

@@ -129,8 +129,9 @@ pub fn run_sweep_to_dir(
         .map(|p| out_dir.join(format!("{}.json", p.file_stem(points.len()))))
         .collect();
     let results = run_points(&points, jobs, |done| {
-        let file = &point_files[done.point.index];
-        write(file, done.result.to_json_pretty() + "\n")?;
+        if let Some(file) = point_files.get(done.point.index) {
+            write(file, done.result.to_json_pretty() + "\n")?;
+        }
         on_point(done);
         Ok(())
     })?;
@@ -365,7 +366,10 @@ pub fn summary_table(points: &[SweepPoint], results: &[RunResult]) -> String {
         ]);
     }
     let widths: Vec<usize> = (0..header.len())
-        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
+        .map(|c| {
+            let width = |r: &Vec<String>| r.get(c).map_or(0, |cell| cell.chars().count());
+            rows.iter().map(width).max().unwrap_or(0)
+        })
         .collect();
     rows.iter()
         .map(|r| {

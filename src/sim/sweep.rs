@@ -349,7 +349,7 @@ impl SweepSpec {
             .axes
             .iter()
             .zip(&choices)
-            .map(|(axis, &j)| (axis.path.clone(), axis.values[j].clone()))
+            .map(|(axis, &(_, v))| (axis.path.clone(), v.clone()))
             .collect();
         let label = self
             .label_keys
@@ -366,7 +366,7 @@ impl SweepSpec {
             let name = format!("{}[{index}] {label}", self.name);
             map.insert("name".to_owned(), Value::String(name));
         }
-        for (a, ((axis, path), &j)) in self
+        for (a, ((axis, path), &(j, value))) in self
             .axes
             .iter()
             .zip(&self.axis_paths)
@@ -374,7 +374,6 @@ impl SweepSpec {
             .enumerate()
         {
             let at = || format!("axes[{a}].values[{j}]");
-            let value = &axis.values[j];
             path.set(&mut doc, value.clone())
                 .map_err(|m| ScenarioError::new(at(), m))?;
             if let Some(extent) = axis.cube_extent {
@@ -403,15 +402,22 @@ impl SweepSpec {
         })
     }
 
-    /// The value index of every axis at point `index` (last axis fastest).
-    fn choices(&self, index: usize) -> Vec<usize> {
+    /// The value index and value of every axis at point `index` (last axis fastest).
+    fn choices(&self, index: usize) -> Vec<(usize, &Value)> {
         let mut rest = index;
-        let mut out = vec![0; self.axes.len()];
-        for (slot, axis) in out.iter_mut().zip(&self.axes).rev() {
-            let len = axis.values.len().max(1);
-            *slot = rest % len;
-            rest /= len;
-        }
+        let mut out: Vec<(usize, &Value)> = self
+            .axes
+            .iter()
+            .rev()
+            .filter_map(|axis| {
+                let len = axis.values.len();
+                let j = rest % len.max(1);
+                rest /= len.max(1);
+                // Every axis has at least one value (checked on construction).
+                axis.values.get(j).map(|v| (j, v))
+            })
+            .collect();
+        out.reverse();
         out
     }
 
@@ -424,7 +430,7 @@ impl SweepSpec {
     fn blame(
         &self,
         index: usize,
-        choices: &[usize],
+        choices: &[(usize, &Value)],
         label: &str,
         e: ScenarioError,
     ) -> ScenarioError {
@@ -433,14 +439,12 @@ impl SweepSpec {
         let context = format!("{e} (point {index}: {label})");
         if let Ok(at) = FieldPath::parse(&e.path) {
             let spacing = spacing_path().ok();
-            for (a, (axis, path)) in self.axes.iter().zip(&self.axis_paths).enumerate() {
+            let axes = self.axes.iter().zip(&self.axis_paths).zip(choices);
+            for (a, ((axis, path), (j, _))) in axes.enumerate() {
                 let derived =
                     axis.cube_extent.is_some() && spacing.as_ref().is_some_and(|s| s.overlaps(&at));
                 if path.overlaps(&at) || derived {
-                    return ScenarioError::new(
-                        format!("axes[{a}].values[{}]", choices[a]),
-                        context,
-                    );
+                    return ScenarioError::new(format!("axes[{a}].values[{j}]"), context);
                 }
             }
             for (path, _) in self.overrides.iter().rev() {

@@ -78,8 +78,10 @@ impl FieldPath {
     /// Whether one path names the other or a block containing it (`rkhs.cube` and
     /// `rkhs.cube.spacing` overlap; `rkhs.cube` and `rkhs.torus` do not).
     pub fn overlaps(&self, other: &FieldPath) -> bool {
-        let n = self.segments.len().min(other.segments.len());
-        self.segments[..n] == other.segments[..n]
+        self.segments
+            .iter()
+            .zip(&other.segments)
+            .all(|(a, b)| a == b)
     }
 
     /// Checks that every key exists in `template` and every index lands on an array. Indices are

@@ -8,13 +8,25 @@
 
 use crate::egui;
 use crate::sim::{ControllerKind, StaticDiagnostics, Status};
+use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
 use crate::ui::controls::{ControlsContext, controls_ui};
-use crate::ui::view3d::{CenterInteraction, ViewCameras, position_view_ui, velocity_view_ui};
 use crate::ui::export::{ExportState, export_menu_ui, startup_scenario};
+use crate::ui::power_map::{PowerMapState, power_map_window};
+use crate::ui::view3d::{CenterInteraction, ViewCameras, position_view_ui, velocity_view_ui};
 use crate::ui::{metrics_table, plots, theme};
 use crate::workbench::{Command, Level, SPEED_RANGE, Settings, Workbench};
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
+
+/// The central area's content.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Tab {
+    /// 3D views and time plots of the runs.
+    #[default]
+    Flight,
+    /// Sweeps of the thesis's experiments.
+    Analysis,
+}
 
 /// What survives a restart or a page reload.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -24,6 +36,8 @@ pub struct Persisted {
     pub settings: Settings,
     /// Camera of each 3D view.
     pub cameras: ViewCameras,
+    /// The central tab shown.
+    pub tab: Tab,
 }
 
 /// Frame-time statistics (medians over the last frames).
@@ -106,6 +120,9 @@ pub struct RkhsMracApp {
     centers: CenterInteraction,
     diagnostics: Option<StaticDiagnostics>,
     io: ExportState,
+    tab: Tab,
+    analysis: AnalysisState,
+    power_map: PowerMapState,
     plots_rect: Option<egui::Rect>,
     stats: FrameStats,
     /// Native `--frame-report S`: print frame statistics after `S` seconds and quit.
@@ -144,6 +161,9 @@ impl RkhsMracApp {
             centers: CenterInteraction::default(),
             diagnostics: None,
             io: ExportState::default(),
+            tab: persisted.tab,
+            analysis: AnalysisState::default(),
+            power_map: PowerMapState::default(),
             plots_rect: None,
             stats: FrameStats::default(),
             report_after_s: None,
@@ -178,6 +198,21 @@ impl RkhsMracApp {
         self.centers.rect
     }
 
+    /// The analysis panel's state.
+    pub fn analysis(&self) -> &AnalysisState {
+        &self.analysis
+    }
+
+    /// The central tab shown.
+    pub fn tab(&self) -> Tab {
+        self.tab
+    }
+
+    /// The power-function view's state.
+    pub fn power_map(&self) -> &PowerMapState {
+        &self.power_map
+    }
+
     /// Frame statistics.
     pub fn stats(&self) -> &FrameStats {
         &self.stats
@@ -208,6 +243,7 @@ impl RkhsMracApp {
         Persisted {
             settings: self.workbench.settings().clone(),
             cameras: self.cameras.clone(),
+            tab: self.tab,
         }
     }
 
@@ -396,6 +432,27 @@ impl eframe::App for RkhsMracApp {
             });
 
         egui::CentralPanel::default().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.selectable_value(&mut self.tab, Tab::Flight, "Flight");
+                ui.selectable_value(&mut self.tab, Tab::Analysis, "Analysis (sweeps)");
+                ui.separator();
+                let label = if self.power_map.open {
+                    "Hide power function"
+                } else {
+                    "Power function P_N"
+                };
+                if ui
+                    .button(label)
+                    .on_hover_text("Heat map of the power function over a plane of velocity space")
+                    .clicked()
+                {
+                    self.power_map.open = !self.power_map.open;
+                }
+            });
+            if self.tab == Tab::Analysis {
+                analysis_ui(ui, &mut self.analysis);
+                return;
+            }
             let avail = ui.available_size();
             let view_h = (avail.y * 0.5).max(160.0);
             let view_w = ((avail.x - ui.spacing().item_spacing.x) / 2.0).max(120.0);
@@ -431,6 +488,15 @@ impl eframe::App for RkhsMracApp {
                 });
         });
 
+        power_map_window(
+            ui.ctx(),
+            &mut self.power_map,
+            &self.workbench,
+            self.diagnostics.as_ref(),
+        );
+        if self.analysis.advance(FRAME_BUDGET_S) {
+            ui.ctx().request_repaint();
+        }
         if dismiss {
             self.workbench.dismiss_notice();
         }

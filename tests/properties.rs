@@ -15,20 +15,34 @@ use rkhs_mrac::sim::{Metrics, RunResult, Scenario, Simulation, Status, run};
 
 /// A deterministic pseudo-random sequence in [−1, 1) (no dependency, reproducible).
 fn lcg(seed: &mut u64) -> f64 {
-    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
 }
 
 #[test]
 fn lyapunov_residual_vanishes_and_p_is_positive_definite() {
     // Residual relative to ‖Q‖ at rounding level: the 36×36 LU solve is backward stable.
-    for (kp, kd, q) in [(8.0, 8.0, 4e-3), (2.0, 5.0, 1.0), (30.0, 3.0, 0.5), (1.0, 1.5, 1e-2)] {
+    for (kp, kd, q) in [
+        (8.0, 8.0, 4e-3),
+        (2.0, 5.0, 1.0),
+        (30.0, 3.0, 0.5),
+        (1.0, 1.5, 1e-2),
+    ] {
         let a = reference_matrix(kp, kd);
         let qm = DMatrix::from_diagonal_element(6, 6, q);
         let p = lyapunov::solve(&a, &qm).expect("solvable");
         let residual = a.transpose() * &p + &p * &a + &qm;
-        assert!(residual.norm() < 1e-12 * q.max(1.0), "kp={kp} kd={kd}: ‖res‖ = {:e}", residual.norm());
-        assert!(lyapunov::is_positive_definite(&p), "P not positive definite for kp={kp} kd={kd}");
+        assert!(
+            residual.norm() < 1e-12 * q.max(1.0),
+            "kp={kp} kd={kd}: ‖res‖ = {:e}",
+            residual.norm()
+        );
+        assert!(
+            lyapunov::is_positive_definite(&p),
+            "P not positive definite for kp={kp} kd={kd}"
+        );
         assert_eq!(p, p.transpose());
     }
 }
@@ -48,7 +62,10 @@ fn gram_matrix_is_symmetric_positive_definite() {
         let identity = k * &term.gram().inverse;
         let err = (identity - DMatrix::identity(n, n)).norm();
         let (lo, hi) = symmetric_spectrum(k);
-        assert!(err < 1e-13 * hi / lo * n as f64, "N={n}: ‖K K⁻¹ − I‖ = {err:e}");
+        assert!(
+            err < 1e-13 * hi / lo * n as f64,
+            "N={n}: ‖K K⁻¹ − I‖ = {err:e}"
+        );
     }
 }
 
@@ -61,7 +78,11 @@ fn kernel_is_zero_outside_its_support() {
     assert!(wendland(1.0 - 1e-6) > 0.0);
     let ell = 0.8;
     let term = RkhsTerm::new(
-        vec![Vector3::zeros(), Vector3::new(0.5, 0.0, 0.0), Vector3::new(0.0, 0.9, 0.0)],
+        vec![
+            Vector3::zeros(),
+            Vector3::new(0.5, 0.0, 0.0),
+            Vector3::new(0.0, 0.9, 0.0),
+        ],
         ell,
     )
     .expect("distinct");
@@ -112,10 +133,18 @@ fn inside_the_dead_zones_every_adaptive_derivative_is_exactly_zero() {
         assert!(sig.e_norm < s.outer_loop.dead_zone && sig.e_rot_norm < s.inner_loop.dead_zone);
         assert!(!sig.adapt && !sig.adapt_rot, "{name}");
         for (i, d) in dx.iter().enumerate().skip(layout::ADAPTIVE) {
-            assert!(*d == 0.0, "{name}: ẋ[{i}] ({}) = {d}", layout::component_name(i));
+            assert!(
+                *d == 0.0,
+                "{name}: ẋ[{i}] ({}) = {d}",
+                layout::component_name(i)
+            );
         }
         // The gains still act on the control: μ_ad ≠ 0 unless the controller is the baseline.
-        assert_eq!(sig.mu_ad == Vector3::zeros(), name.contains("baseline"), "{name}");
+        assert_eq!(
+            sig.mu_ad == Vector3::zeros(),
+            name.contains("baseline"),
+            "{name}"
+        );
     }
 }
 
@@ -165,13 +194,24 @@ fn zero_inner_dead_zone_diverges_and_is_reported_with_its_time() {
         panic!("expected a divergent run, got {:?}", result.metrics);
     };
     assert!(!m.finite);
-    assert!(m.nonfinite_at_s > 0.0 && m.nonfinite_at_s < 0.1, "t = {}", m.nonfinite_at_s);
-    assert!(m.nonfinite_reason.contains("became"), "{}", m.nonfinite_reason);
+    assert!(
+        m.nonfinite_at_s > 0.0 && m.nonfinite_at_s < 0.1,
+        "t = {}",
+        m.nonfinite_at_s
+    );
+    assert!(
+        m.nonfinite_reason.contains("became"),
+        "{}",
+        m.nonfinite_reason
+    );
     // serde_json writes a non-finite number as null: none may leak into the metrics.
     let v: serde_json::Value = serde_json::from_str(&result.to_json_pretty()).expect("valid JSON");
     let metrics = v["metrics"].as_object().expect("metrics object");
     assert!(metrics.values().all(|x| !x.is_null()), "{metrics:?}");
-    assert!(metrics.get("mean_error").is_none(), "only the divergence fields follow");
+    assert!(
+        metrics.get("mean_error").is_none(),
+        "only the divergence fields follow"
+    );
 }
 
 #[test]
@@ -209,4 +249,29 @@ fn stepping_api_matches_the_batch_run() {
     sim.run_to_end();
     let stepped = sim.metrics().expect("finished").with_wall_time(0.0, 1.0);
     assert_eq!(stepped, batch.metrics);
+}
+
+#[test]
+fn power_function_slice_vanishes_at_centres_and_is_one_far_away() {
+    use rkhs_mrac::sim::rkhs::diagnostics::PlaneSlice;
+    // P_N(ξ_i) = 0 (interpolation at a centre) and P_N = 1 outside every support.
+    let term = RkhsTerm::new(
+        vec![Vector3::new(0.05, 0.05, 0.0), Vector3::new(1.0, 1.0, 0.0)],
+        0.5,
+    )
+    .expect("distinct");
+    let slice = PlaneSlice {
+        u: 0,
+        w: 1,
+        offset_mps: 0.0,
+        lo: [0.0, 0.0],
+        hi: [2.0, 2.0],
+        cells: [20, 20],
+    };
+    let p = term.power_function_slice(&slice);
+    assert_eq!(p.len(), 400);
+    // Cell (0, 0) is centred on the first centre; cell (19, 0) is 1.9 m/s away from both… far.
+    assert!(p[0] < 1e-6, "P_N at a centre = {}", p[0]);
+    assert_eq!(p[19], 1.0, "P_N outside every support");
+    assert!(p.iter().all(|x| (0.0..=1.0).contains(x)));
 }

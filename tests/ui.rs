@@ -253,3 +253,112 @@ fn edited_settings_survive_a_restart() {
     );
     assert_eq!(h2.state().cameras(), h.state().cameras());
 }
+
+#[test]
+fn analysis_panel_runs_advances_and_cancels_a_sweep() {
+    let mut h = app();
+    pause(&mut h);
+    h.get_by_label("Analysis (sweeps)").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::ComboBox, "Experiment")
+        .click();
+    h.run_steps(2);
+    h.get_by_label("Steady-state error vs dead-zone width")
+        .click();
+    h.run_steps(2);
+    if !h.state().analysis().quick {
+        h.get_by_label_contains("Quick (").click();
+        h.run_steps(1);
+    }
+    h.get_by_label("Run sweep").click();
+    h.run_steps(1);
+    assert!(h.state().analysis().is_running());
+    // Each frame steps the sweep for a bounded time; run frames until a few points are done.
+    let mut frames = 0;
+    while h
+        .state()
+        .analysis()
+        .run
+        .as_ref()
+        .expect("started")
+        .sweep
+        .results()
+        .len()
+        < 4
+        && frames < 3000
+    {
+        h.run_steps(1);
+        frames += 1;
+    }
+    let done = h
+        .state()
+        .analysis()
+        .run
+        .as_ref()
+        .expect("started")
+        .sweep
+        .results()
+        .len();
+    assert!(done >= 4, "{done} points after {frames} frames");
+    let curves = h.state().analysis().curves();
+    assert!(!curves.is_empty(), "the plot receives points");
+    assert!(
+        curves
+            .iter()
+            .all(|(_, _, pts)| pts.iter().all(|p| p[0] >= 0.0 && p[1] >= 0.0))
+    );
+    h.get_by_label("Cancel sweep").click();
+    h.run_steps(3);
+    let a = h.state().analysis();
+    assert!(!a.is_running());
+    let after = a.run.as_ref().expect("kept").sweep.results().len();
+    assert!(
+        after >= done && after < 45,
+        "cancelled with {after} of 45 points"
+    );
+    h.run_steps(5);
+    assert_eq!(
+        h.state()
+            .analysis()
+            .run
+            .as_ref()
+            .expect("kept")
+            .sweep
+            .results()
+            .len(),
+        after
+    );
+}
+
+#[test]
+fn power_function_view_follows_the_centres() {
+    let mut h = app();
+    pause(&mut h);
+    h.get_by_label("Power function P_N").click();
+    h.run_steps(2);
+    assert!(h.state().power_map().open);
+    let before = {
+        let app = h.state_mut();
+        let wb = app.workbench().clone();
+        let mut map = app.power_map().clone();
+        map.values(&wb).expect("RKHS focus").to_vec()
+    };
+    let (lo, hi) = before
+        .iter()
+        .fold((1.0_f64, 0.0_f64), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    assert!(
+        lo < 0.1 && hi > 0.5,
+        "P_N spans {lo}..{hi} over the slice through the lattice"
+    );
+    h.state_mut()
+        .apply(rkhs_mrac::workbench::Command::MoveCenter {
+            index: 13,
+            position: [0.3, 0.3, 0.0],
+        });
+    h.run_steps(2);
+    let wb = h.state().workbench().clone();
+    let mut map = h.state().power_map().clone();
+    let after = map.values(&wb).expect("RKHS focus").to_vec();
+    assert_eq!(before.len(), after.len());
+    assert!(before != after, "the map changed with the centre");
+}

@@ -1,9 +1,11 @@
 //! The app's widgets. Each `*_ui` function borrows what it shows and returns the commands the user
 //! issued; [`crate::workbench::Workbench::apply`] is where they take effect.
 
+pub mod analysis;
 pub mod controls;
 pub mod export;
 pub mod metrics_table;
 pub mod plots;
+pub mod power_map;
 pub mod theme;
 pub mod view3d;

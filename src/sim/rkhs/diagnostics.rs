@@ -37,7 +37,11 @@ impl VelocityDomain {
         }
         let g = config.grid_per_axis.max(1) as usize;
         let axis = |lo: f64, hi: f64, i: usize| {
-            if g == 1 { lo } else { lo + i as f64 * (hi - lo) / (g as f64 - 1.0) }
+            if g == 1 {
+                lo
+            } else {
+                lo + i as f64 * (hi - lo) / (g as f64 - 1.0)
+            }
         };
         let mut grid = Vec::with_capacity(g * g * g);
         for i in 0..g {
@@ -106,7 +110,59 @@ pub fn fill_distance<'a>(
         .fold(0.0, f64::max)
 }
 
+/// A plane slice of velocity space for maps of the power function: axes `u`, `w` (0 = v_x,
+/// 1 = v_y, 2 = v_z) span it, the remaining axis is fixed at `offset_mps`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaneSlice {
+    /// Horizontal axis of the map.
+    pub u: usize,
+    /// Vertical axis of the map.
+    pub w: usize,
+    /// Value of the third axis on the plane [m/s].
+    pub offset_mps: f64,
+    /// Lower corner `(u, w)` [m/s].
+    pub lo: [f64; 2],
+    /// Upper corner `(u, w)` [m/s].
+    pub hi: [f64; 2],
+    /// Cells along `u` and `w`.
+    pub cells: [usize; 2],
+}
+
+impl PlaneSlice {
+    /// The axis normal to the plane.
+    pub fn normal(&self) -> usize {
+        3 - self.u - self.w
+    }
+
+    /// The velocity at the centre of cell `(i, j)` (i along `u`, j along `w`).
+    pub fn cell_center(&self, i: usize, j: usize) -> Vector3<f64> {
+        let mut v = Vector3::zeros();
+        let at = |k: usize, n: usize| {
+            self.lo[k] + (n as f64 + 0.5) * (self.hi[k] - self.lo[k]) / self.cells[k].max(1) as f64
+        };
+        v[self.u] = at(0, i);
+        v[self.w] = at(1, j);
+        v[self.normal()] = self.offset_mps;
+        v
+    }
+}
+
 impl RkhsTerm {
+    /// `P_N` (7.10) at the cell centres of a plane slice, row by row (row `j` = `w` index, from
+    /// `lo` upwards; `i` = `u` index within a row).
+    pub fn power_function_slice(&self, slice: &PlaneSlice) -> Vec<f64> {
+        let mut active = Vec::new();
+        let [nu, nw] = slice.cells;
+        let mut out = Vec::with_capacity(nu * nw);
+        for j in 0..nw {
+            for i in 0..nu {
+                let v = slice.cell_center(i, j);
+                out.push(self.power_function_squared(&v, &mut active).sqrt());
+            }
+        }
+        out
+    }
+
     /// `sup P_N` over the points (7.10).
     pub fn power_sup<'a>(&self, points: impl IntoIterator<Item = &'a Vector3<f64>>) -> f64 {
         let mut active = Vec::new();

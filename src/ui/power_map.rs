@@ -1,0 +1,211 @@
+//! The power function view: a heat map of `P_N(v)` (SPEC eq. 7.10) over a plane slice of velocity
+//! space, with the centres near the plane and the user velocity curve overlaid, and the fill
+//! distance and dead-zone bound `d0` printed. It follows the focused run's centres, so it
+//! updates while a centre is dragged in the velocity view.
+
+use super::theme;
+use crate::egui::{self, Color32};
+use crate::sim::StaticDiagnostics;
+use crate::sim::rkhs::diagnostics::PlaneSlice;
+use crate::workbench::Workbench;
+use egui_plot::{Heatmap, Line, Plot, PlotPoint, Points};
+
+/// Planes offered, as `(u, w, label)`.
+pub const PLANES: [(usize, usize, &str); 3] = [
+    (0, 1, "v_x – v_y"),
+    (0, 2, "v_x – v_z"),
+    (1, 2, "v_y – v_z"),
+];
+
+const AXIS_NAMES: [&str; 3] = ["v_x [m/s]", "v_y [m/s]", "v_z [m/s]"];
+
+/// Half-width of the mapped square around the origin [m/s].
+pub const HALF_EXTENT_MPS: f64 = 0.7;
+
+/// Settings of the view and the last computed map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PowerMapState {
+    /// Whether the window is open.
+    pub open: bool,
+    /// Index into [`PLANES`].
+    pub plane: usize,
+    /// Value of the third velocity component on the plane [m/s].
+    pub offset_mps: f64,
+    /// Cells per side.
+    pub cells: usize,
+    cache: Option<(CacheKey, Vec<f64>)>,
+}
+
+impl Default for PowerMapState {
+    fn default() -> Self {
+        Self {
+            open: false,
+            plane: 0,
+            offset_mps: 0.0,
+            cells: 72,
+            cache: None,
+        }
+    }
+}
+
+/// What the cached map was computed from.
+#[derive(Debug, Clone, PartialEq)]
+struct CacheKey {
+    centers: Vec<[f64; 3]>,
+    length_scale: f64,
+    slice: [f64; 2],
+    plane: usize,
+    cells: usize,
+}
+
+impl PowerMapState {
+    /// The slice of the current settings.
+    pub fn slice(&self) -> PlaneSlice {
+        let (u, w, _) = PLANES[self.plane.min(PLANES.len() - 1)];
+        PlaneSlice {
+            u,
+            w,
+            offset_mps: self.offset_mps,
+            lo: [-HALF_EXTENT_MPS; 2],
+            hi: [HALF_EXTENT_MPS; 2],
+            cells: [self.cells; 2],
+        }
+    }
+
+    /// The map values of the focused run (recomputed only when centres, ℓ or the slice changed);
+    /// `None` when the focused controller has no kernel term.
+    pub fn values(&mut self, wb: &Workbench) -> Option<&[f64]> {
+        let run = wb.focused()?;
+        let term = run.sim.model().rkhs.as_ref()?;
+        let key = CacheKey {
+            centers: term.centers().iter().map(|c| [c.x, c.y, c.z]).collect(),
+            length_scale: term.length_scale(),
+            slice: [self.offset_mps, HALF_EXTENT_MPS],
+            plane: self.plane,
+            cells: self.cells,
+        };
+        if self.cache.as_ref().map(|(k, _)| k) != Some(&key) {
+            let values = term.power_function_slice(&self.slice());
+            self.cache = Some((key, values));
+        }
+        self.cache.as_ref().map(|(_, v)| v.as_slice())
+    }
+}
+
+/// Draws the window when open.
+pub fn power_map_window(
+    ctx: &egui::Context,
+    state: &mut PowerMapState,
+    wb: &Workbench,
+    diagnostics: Option<&StaticDiagnostics>,
+) {
+    let mut open = state.open;
+    egui::Window::new("Power function P_N")
+        .open(&mut open)
+        .default_size([430.0, 480.0])
+        .show(ctx, |ui| power_map_ui(ui, state, wb, diagnostics));
+    state.open = open;
+}
+
+fn power_map_ui(
+    ui: &mut egui::Ui,
+    state: &mut PowerMapState,
+    wb: &Workbench,
+    diagnostics: Option<&StaticDiagnostics>,
+) {
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("Plane")
+            .selected_text(PLANES[state.plane].2)
+            .show_ui(ui, |ui| {
+                for (i, (_, _, label)) in PLANES.iter().enumerate() {
+                    ui.selectable_value(&mut state.plane, i, *label);
+                }
+            });
+        let normal = state.slice().normal();
+        ui.add(
+            egui::Slider::new(&mut state.offset_mps, -0.5..=0.5)
+                .text(format!("{} =", &AXIS_NAMES[normal][..3]))
+                .suffix(" m/s"),
+        );
+    });
+    match diagnostics.and_then(|d| d.rkhs.as_ref()) {
+        Some(r) => ui.label(format!(
+            "fill distance h = {:.3} m/s · sup P_N = {:.3} · d0 = {:.3} (d = {:.3})",
+            r.fill_distance,
+            r.power_sup,
+            r.dead_zone_bound_d0,
+            wb.settings().scenario.outer_loop.dead_zone
+        )),
+        None => ui.label(egui::RichText::new("diagnostics updating…").weak()),
+    };
+    let slice = state.slice();
+    let Some(values) = state.values(wb).map(<[f64]>::to_vec) else {
+        ui.label("The controller in detail has no kernel centres: choose an RKHS controller.");
+        return;
+    };
+    let Some(run) = wb.focused() else { return };
+    let ell = run.sim.scenario().rkhs.length_scale;
+    let normal = slice.normal();
+    let palette: Vec<Color32> = (0..=16)
+        .map(|i| theme::weight_color(i as f32 / 16.0))
+        .collect();
+    let near: Vec<[f64; 2]> = run
+        .sim
+        .centers()
+        .iter()
+        .filter(|c| (c[normal] - slice.offset_mps).abs() < ell)
+        .map(|c| [c[slice.u], c[slice.w]])
+        .collect();
+    let traj = &run.sim.model().trajectory;
+    let curve: Vec<[f64; 2]> = (0..=240)
+        .map(|i| {
+            let v = traj.at(traj.period_s() * f64::from(i) / 240.0).velocity_mps;
+            [v[slice.u], v[slice.w]]
+        })
+        .collect();
+    let size = (2.0 * HALF_EXTENT_MPS) as f32;
+    Plot::new("power_map")
+        .data_aspect(1.0)
+        .x_axis_label(AXIS_NAMES[slice.u])
+        .y_axis_label(AXIS_NAMES[slice.w])
+        .allow_drag(false)
+        .label_formatter(|pos| {
+            let p = match pos {
+                egui_plot::HoverPosition::NearDataPoint { position, .. }
+                | egui_plot::HoverPosition::Elsewhere { position } => *position,
+            };
+            Some(format!("({:.3}, {:.3}) m/s", p.x, p.y))
+        })
+        .show(ui, |plot| {
+            plot.heatmap(
+                Heatmap::new(values, slice.cells[0])
+                    .range(0.0, 1.0)
+                    .palette(&palette)
+                    .show_labels(false)
+                    .at(PlotPoint::new(slice.lo[0], slice.lo[1]))
+                    .size(size, size)
+                    .name("P_N"),
+            );
+            plot.line(
+                Line::new("user velocity curve", curve)
+                    .color(theme::USER)
+                    .width(1.5),
+            );
+            plot.points(
+                Points::new(
+                    format!("centres within ℓ of the plane ({})", near.len()),
+                    near,
+                )
+                .radius(3.5)
+                .color(Color32::WHITE),
+            );
+        });
+    ui.label(
+        egui::RichText::new(
+            "P_N = 0 at a centre, 1 outside every kernel's support (dark → bright). \
+             Drag centres in the velocity view; the map follows.",
+        )
+        .small()
+        .weak(),
+    );
+}

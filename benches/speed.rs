@@ -28,7 +28,11 @@ fn time_run(scenario: &Scenario, repetitions: usize) -> (f64, f64, String) {
 fn median(xs: &mut [f64]) -> f64 {
     xs.sort_by(f64::total_cmp);
     let n = xs.len();
-    if n % 2 == 1 { xs[n / 2] } else { 0.5 * (xs[n / 2 - 1] + xs[n / 2]) }
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        0.5 * (xs[n / 2 - 1] + xs[n / 2])
+    }
 }
 
 fn load(name: &str) -> Scenario {
@@ -61,7 +65,10 @@ fn main() {
     let reps = if quick { 3 } else { 7 };
     println!("rkhs-mrac core speed — medians of {reps} runs, one core, release build");
     println!();
-    println!("{:<34} {:>10} {:>12} {:>12}", "scenario (40 s, dt = 1 ms)", "wall [s]", "normalized", "status");
+    println!(
+        "{:<34} {:>10} {:>12} {:>12}",
+        "scenario (40 s, dt = 1 ms)", "wall [s]", "normalized", "status"
+    );
     for name in [
         "sine__baseline.json",
         "sine__mrac.json",
@@ -71,7 +78,13 @@ fn main() {
     ] {
         let s = load(name);
         let (wall, _, status) = time_run(&s, reps);
-        println!("{:<34} {:>10.4} {:>12.3e} {:>12}", name, wall, wall / s.horizon_s, status);
+        println!(
+            "{:<34} {:>10.4} {:>12.3e} {:>12}",
+            name,
+            wall,
+            wall / s.horizon_s,
+            status
+        );
     }
 
     for dead_zone in [0.2, 0.02] {
@@ -106,7 +119,11 @@ fn main() {
                     norm,
                     setup,
                     norm / big_n,
-                    if status == "finished" { String::new() } else { format!("  ({status})") }
+                    if status == "finished" {
+                        String::new()
+                    } else {
+                        format!("  ({status})")
+                    }
                 );
             }
         }

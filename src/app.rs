@@ -345,8 +345,10 @@ impl RkhsMracApp {
                 self.stats.summary(self.workbench.runs().len(), s.speed)
             );
         }
-        if let Some(after) = self.report_after_s {
-            if elapsed >= after {
+        if let Some(after) = self.report_after_s
+            && elapsed >= after
+        {
+            {
                 let s = self.workbench.settings();
                 println!(
                     "frame report after {elapsed:.1} s: {}",

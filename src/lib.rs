@@ -1,11 +1,29 @@
 //! rkhs-mrac: a quadcopter flight-control simulator with robust MRAC and an RKHS adaptive term.
 //!
-//! [`sim`] is the headless core (usable as a library on its own).
+//! * [`sim`] — the headless core (no UI dependency; usable as a library on its own).
+//! * `cli` — the command line (native only).
+//! * `batch` — the parallel sweep runner behind `rkhs-mrac sweep` (native only).
+//! * `workbench`, `presets` — the experiment the app shows and its commands (no UI dependency).
+//! * `app`, `ui`, `render` — the interactive visualiser (feature `app`).
 
+// Nothing on a user path may panic (STYLE.md §7); tests (`cfg(test)`) are exempt via clippy.toml.
+#![warn(clippy::unwrap_used, clippy::expect_used)]
+
+pub mod presets;
+pub mod share;
 pub mod sim;
+pub mod workbench;
+
 #[cfg(not(target_arch = "wasm32"))]
 pub mod batch;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
+
+#[cfg(feature = "app")]
+pub mod app;
 #[cfg(feature = "app")]
 pub mod render;
+#[cfg(feature = "app")]
+pub mod ui;
+#[cfg(feature = "app")]
+pub use eframe::egui;

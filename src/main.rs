@@ -4,6 +4,8 @@
 //! (`rkhs-mrac --help`). Web: `trunk` builds this binary for wasm32 and starts the app in the page's
 //! canvas.
 
+#![warn(clippy::unwrap_used, clippy::expect_used)]
+
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -30,7 +30,11 @@ fn dead_zone_changes_live() {
     assert!(theta_n_after != theta_n_before);
     let err = s.set_dead_zone(-1.0).expect_err("negative width");
     assert!(matches!(err, ChangeError::Invalid(_)), "{err}");
-    assert_eq!(s.scenario().outer_loop.dead_zone, 0.02, "refused change leaves d as it was");
+    assert_eq!(
+        s.scenario().outer_loop.dead_zone,
+        0.02,
+        "refused change leaves d as it was"
+    );
 }
 
 #[test]
@@ -39,7 +43,11 @@ fn disturbance_switches_live() {
     s.advance_to(2.0);
     assert!(s.signals().f_n > 0.0);
     s.set_disturbance(DisturbanceKind::None).expect("valid");
-    assert_eq!(s.signals().f_n, 0.0, "the current signals reflect the change");
+    assert_eq!(
+        s.signals().f_n,
+        0.0,
+        "the current signals reflect the change"
+    );
     s.advance(10);
     assert_eq!(s.signals().f_n, 0.0);
     assert_eq!(s.scenario().disturbance.kind, DisturbanceKind::None);
@@ -55,8 +63,13 @@ fn moving_a_centre_rebuilds_the_gram_matrix_and_keeps_the_weights() {
     let mut s = sim("sine__rkhs_cube.json");
     s.set_dead_zone(0.02).expect("valid");
     s.advance_to(3.0);
-    let weights: Vec<[f64; 3]> = (0..27).map(|i| s.center_weights(i).expect("centre")).collect();
-    assert!(weights.iter().any(|w| w.iter().any(|&x| x != 0.0)), "weights learned");
+    let weights: Vec<[f64; 3]> = (0..27)
+        .map(|i| s.center_weights(i).expect("centre"))
+        .collect();
+    assert!(
+        weights.iter().any(|w| w.iter().any(|&x| x != 0.0)),
+        "weights learned"
+    );
     let k_before = s.model().rkhs.as_ref().expect("RKHS").gram().matrix.clone();
     let target = Vector3::new(0.1, 0.05, 0.0);
     s.move_center(13, target).expect("free spot");
@@ -65,12 +78,26 @@ fn moving_a_centre_rebuilds_the_gram_matrix_and_keeps_the_weights() {
     assert_eq!(s.scenario().rkhs.custom.centers.len(), 27);
     let term = s.model().rkhs.as_ref().expect("RKHS");
     let k_after = &term.gram().matrix;
-    assert!(k_after[(13, 14)] != k_before[(13, 14)], "K row of the moved centre changed");
-    assert_eq!(k_after[(0, 1)], k_before[(0, 1)], "K entries of other centres unchanged");
+    assert!(
+        k_after[(13, 14)] != k_before[(13, 14)],
+        "K row of the moved centre changed"
+    );
+    assert_eq!(
+        k_after[(0, 1)],
+        k_before[(0, 1)],
+        "K entries of other centres unchanged"
+    );
     let identity = k_after * &term.gram().inverse;
-    assert!((identity - nalgebra::DMatrix::identity(27, 27)).norm() < 1e-12, "K⁻¹ rebuilt");
+    assert!(
+        (identity - nalgebra::DMatrix::identity(27, 27)).norm() < 1e-12,
+        "K⁻¹ rebuilt"
+    );
     for (i, w) in weights.iter().enumerate() {
-        assert_eq!(s.center_weights(i).expect("centre"), *w, "centre {i} keeps its weights");
+        assert_eq!(
+            s.center_weights(i).expect("centre"),
+            *w,
+            "centre {i} keeps its weights"
+        );
     }
     s.advance_to(4.0);
     assert_eq!(*s.status(), Status::Running);
@@ -83,10 +110,16 @@ fn moving_a_centre_onto_another_is_refused() {
     let centres = s.centers().to_vec();
     let err = s.move_center(4, centres[7]).expect_err("coincident");
     let msg = err.to_string();
-    assert!(msg.contains("rkhs.custom.centers[4]") && msg.contains("coincide with centre 7"), "{msg}");
+    assert!(
+        msg.contains("rkhs.custom.centers[4]") && msg.contains("coincide with centre 7"),
+        "{msg}"
+    );
     assert_eq!(s.centers(), &centres[..], "nothing moved");
     assert_eq!(s.scenario().controller.kind, ControllerKind::RkhsTorus);
-    assert!(s.move_center(99, Vector3::zeros()).is_err(), "no such centre");
+    assert!(
+        s.move_center(99, Vector3::zeros()).is_err(),
+        "no such centre"
+    );
 }
 
 #[test]
@@ -114,12 +147,20 @@ fn history_stays_bounded_and_keeps_short_adaptation_bursts() {
     s.run_to_end();
     let h = s.history();
     let samples = h.samples();
-    assert!(samples.len() <= DEFAULT_CAPACITY, "{} samples", samples.len());
+    assert!(
+        samples.len() <= DEFAULT_CAPACITY,
+        "{} samples",
+        samples.len()
+    );
     assert!(samples.len() > DEFAULT_CAPACITY / 4);
     assert!(h.stride() > 1);
     assert_eq!(samples[0].t_s, 0.0);
     assert!(samples.last().expect("samples").t_s > 39.9);
-    assert!(samples.windows(2).all(|w| w[1].step - w[0].step == h.stride()));
+    assert!(
+        samples
+            .windows(2)
+            .all(|w| w[1].step - w[0].step == h.stride())
+    );
     // With the table values the outer law is on for 95 steps only, between t ≈ 0.24 s and 0.33 s
     // (SPEC §18); the downsampled flags must still show that burst.
     assert!(samples.iter().take_while(|x| x.t_s < 0.5).any(|x| x.adapt));

@@ -82,7 +82,12 @@ fn check_gram(file: &str, scenario_name: &str) {
     let s = scenario(scenario_name);
     let model = ClosedLoop::new(&s).expect("model");
     let term = model.rkhs.as_ref().expect("RKHS controller");
-    assert_close("length scale", term.length_scale(), num(&r["length_scale"]), TOL);
+    assert_close(
+        "length scale",
+        term.length_scale(),
+        num(&r["length_scale"]),
+        TOL,
+    );
     let k = &term.gram().matrix;
     let want = mat_of(&r["K"]);
     for (i, row) in want.iter().enumerate() {
@@ -96,7 +101,12 @@ fn check_gram(file: &str, scenario_name: &str) {
     assert_close("cond₂(K)", hi / lo, cond, TOL * cond);
     let inv = &term.gram().inverse;
     let first_row: Vec<f64> = inv.row(0).iter().copied().collect();
-    assert_all_close("K⁻¹ first row", &first_row, &vec_of(&r["K_inv_first_row"]), TOL * cond);
+    assert_all_close(
+        "K⁻¹ first row",
+        &first_row,
+        &vec_of(&r["K_inv_first_row"]),
+        TOL * cond,
+    );
     let diag: Vec<f64> = inv.diagonal().iter().copied().collect();
     assert_all_close("K⁻¹ diagonal", &diag, &vec_of(&r["K_inv_diag"]), TOL * cond);
 }
@@ -133,8 +143,18 @@ fn lyapunov_solutions() {
         let got: Vec<f64> = pb.row(i).iter().copied().collect();
         assert_all_close(&format!("PB row {i}"), &got, row, TOL);
     }
-    assert_close("‖PB‖₂", model.outer.norm_pb(), num(&r["norm2_PB_tran"]), TOL);
-    assert_close("λ_min(Q)", model.outer.lambda_min_q(), num(&r["lambda_min_Q_tran"]), TOL);
+    assert_close(
+        "‖PB‖₂",
+        model.outer.norm_pb(),
+        num(&r["norm2_PB_tran"]),
+        TOL,
+    );
+    assert_close(
+        "λ_min(Q)",
+        model.outer.lambda_min_q(),
+        num(&r["lambda_min_Q_tran"]),
+        TOL,
+    );
     for (i, row) in mat_of(&r["P_rot"]).iter().enumerate() {
         let got: Vec<f64> = model.inner.p_rot.row(i).iter().copied().collect();
         assert_all_close(&format!("P_rot row {i}"), &got, row, TOL);
@@ -149,8 +169,18 @@ fn thrust_and_attitude_inversion() {
         let psi = num(&case["psi"]);
         let cmd = thrust::invert(&mu, num(&case["m_est"]), num(&case["g"]), psi);
         assert_close(&format!("case {n} u1"), cmd.thrust_n, num(&case["u1"]), TOL);
-        assert_close(&format!("case {n} φ_d"), cmd.attitude_rad.x, num(&case["phi_d"]), TOL);
-        assert_close(&format!("case {n} θ_d"), cmd.attitude_rad.y, num(&case["theta_d"]), TOL);
+        assert_close(
+            &format!("case {n} φ_d"),
+            cmd.attitude_rad.x,
+            num(&case["phi_d"]),
+            TOL,
+        );
+        assert_close(
+            &format!("case {n} θ_d"),
+            cmd.attitude_rad.y,
+            num(&case["theta_d"]),
+            TOL,
+        );
         assert_eq!(cmd.attitude_rad.z, psi);
     }
 }
@@ -160,7 +190,11 @@ fn disturbance_and_trajectory_signals() {
     let r = reference("signals.json");
     let times = vec_of(&r["t"]);
     let mut s = Scenario::default();
-    for kind in [DisturbanceKind::Sine, DisturbanceKind::Triangle, DisturbanceKind::Square] {
+    for kind in [
+        DisturbanceKind::Sine,
+        DisturbanceKind::Triangle,
+        DisturbanceKind::Square,
+    ] {
         s.disturbance.kind = kind;
         let w = rkhs_mrac::sim::disturbance::Disturbance::from_config(&s.disturbance).waveform;
         assert!(!matches!(w, Waveform::None));
@@ -178,8 +212,18 @@ fn disturbance_and_trajectory_signals() {
         for (&t, want) in times.iter().zip(r[name].as_array().expect(name)) {
             let p = traj.at(t);
             let what = format!("{name}({t})");
-            assert_all_close(&format!("{what} r"), p.position_m.as_slice(), &vec_of(&want["r"]), TOL);
-            assert_all_close(&format!("{what} v"), p.velocity_mps.as_slice(), &vec_of(&want["v"]), TOL);
+            assert_all_close(
+                &format!("{what} r"),
+                p.position_m.as_slice(),
+                &vec_of(&want["r"]),
+                TOL,
+            );
+            assert_all_close(
+                &format!("{what} v"),
+                p.velocity_mps.as_slice(),
+                &vec_of(&want["v"]),
+                TOL,
+            );
             assert_all_close(
                 &format!("{what} a"),
                 p.acceleration_mps2.as_slice(),
@@ -193,7 +237,10 @@ fn disturbance_and_trajectory_signals() {
 #[test]
 fn rkhs_diagnostics_and_probes() {
     let r = reference("rkhs_diagnostics_default.json");
-    for (layout_name, file) in [("cube", "sine__rkhs_cube.json"), ("torus", "sine__rkhs_torus.json")] {
+    for (layout_name, file) in [
+        ("cube", "sine__rkhs_cube.json"),
+        ("torus", "sine__rkhs_torus.json"),
+    ] {
         let block = &r[layout_name];
         let mut sim = Simulation::new(scenario(file)).expect("simulation");
         let d = sim.static_diagnostics().clone();
@@ -209,7 +256,9 @@ fn rkhs_diagnostics_and_probes() {
                 _ if key.starts_with("power_sup") || key == "dead_zone_bound_d0" => {
                     assert_close(&what, num(g), num(w), TOL * cond)
                 }
-                _ if key == "gram_condition_number" => assert_close(&what, num(g), num(w), TOL * cond),
+                _ if key == "gram_condition_number" => {
+                    assert_close(&what, num(g), num(w), TOL * cond)
+                }
                 _ => assert_close(&what, num(g), num(w), TOL),
             }
         }
@@ -219,7 +268,12 @@ fn rkhs_diagnostics_and_probes() {
         for (p, probe) in probes.iter().enumerate() {
             let v = Vector3::new(probe[0], probe[1], probe[2]);
             let k = term.kernel_vector(&v);
-            assert_all_close(&format!("{layout_name} probe {p} k"), k.as_slice(), &vec_of(&block["k"][p]), TOL);
+            assert_all_close(
+                &format!("{layout_name} probe {p} k"),
+                k.as_slice(),
+                &vec_of(&block["k"][p]),
+                TOL,
+            );
             let w = term.gram_weights_dense(&v);
             assert_all_close(
                 &format!("{layout_name} probe {p} K⁻¹k"),
@@ -239,7 +293,13 @@ fn rkhs_diagnostics_and_probes() {
 }
 
 /// Compares the signals of one evaluation with the reference `intermediates`.
-fn check_intermediates(what: &str, s: &Signals, want: &Value, model: &ClosedLoop, v: &Vector3<f64>) {
+fn check_intermediates(
+    what: &str,
+    s: &Signals,
+    want: &Value,
+    model: &ClosedLoop,
+    v: &Vector3<f64>,
+) {
     let vectors: [(&str, &[f64]); 21] = [
         ("r_user", s.r_user.as_slice()),
         ("v_user", s.v_user.as_slice()),
@@ -275,10 +335,19 @@ fn check_intermediates(what: &str, s: &Signals, want: &Value, model: &ClosedLoop
         assert_close(&format!("{what} {name}"), got, num(&want[name]), TOL);
     }
     assert_eq!(Some(s.adapt), want["adapt"].as_bool(), "{what} adapt");
-    assert_eq!(Some(s.adapt_rot), want["adapt_rot"].as_bool(), "{what} adapt_rot");
+    assert_eq!(
+        Some(s.adapt_rot),
+        want["adapt_rot"].as_bool(),
+        "{what} adapt_rot"
+    );
     if let Some(k_want) = want.get("k") {
         let term = model.rkhs.as_ref().expect("RKHS");
-        assert_all_close(&format!("{what} k(v)"), term.kernel_vector(v).as_slice(), &vec_of(k_want), TOL);
+        assert_all_close(
+            &format!("{what} k(v)"),
+            term.kernel_vector(v).as_slice(),
+            &vec_of(k_want),
+            TOL,
+        );
     }
 }
 
@@ -291,13 +360,25 @@ fn check_derivative(file: &str) {
     assert_eq!(x.len(), model.state_len(), "{file}: state length");
     if let Some(map) = r.get("layout").and_then(Value::as_object) {
         let offsets = [
-            ("r", layout::R), ("v", layout::V), ("eta", layout::ETA), ("omega", layout::OMEGA),
-            ("r_ref", layout::R_REF), ("v_ref", layout::V_REF), ("xi", layout::XI),
-            ("eta_f", layout::ETA_C), ("eta_f_dot", layout::ETA_C_DOT), ("om_f", layout::OMEGA_C),
-            ("om_f_dot", layout::OMEGA_C_DOT), ("omega_ref", layout::OMEGA_REF),
-            ("zeta", layout::ZETA), ("Kx", layout::KX.start), ("Kr", layout::KR.start),
-            ("Theta", layout::THETA.start), ("Kx_rot", layout::KX_ROT.start),
-            ("Kr_rot", layout::KR_ROT.start), ("Theta_rot", layout::THETA_ROT.start),
+            ("r", layout::R),
+            ("v", layout::V),
+            ("eta", layout::ETA),
+            ("omega", layout::OMEGA),
+            ("r_ref", layout::R_REF),
+            ("v_ref", layout::V_REF),
+            ("xi", layout::XI),
+            ("eta_f", layout::ETA_C),
+            ("eta_f_dot", layout::ETA_C_DOT),
+            ("om_f", layout::OMEGA_C),
+            ("om_f_dot", layout::OMEGA_C_DOT),
+            ("omega_ref", layout::OMEGA_REF),
+            ("zeta", layout::ZETA),
+            ("Kx", layout::KX.start),
+            ("Kr", layout::KR.start),
+            ("Theta", layout::THETA.start),
+            ("Kx_rot", layout::KX_ROT.start),
+            ("Kr_rot", layout::KR_ROT.start),
+            ("Theta_rot", layout::THETA_ROT.start),
             ("Theta_N", layout::THETA_N),
         ];
         assert_eq!(map.len(), offsets.len(), "{file}: layout blocks");
@@ -305,7 +386,11 @@ fn check_derivative(file: &str) {
             let bounds = vec_of(&map[name]);
             assert_eq!(bounds[0] as usize, start, "{file}: layout {name}");
         }
-        assert_eq!(vec_of(&map["Theta_N"])[1] as usize, x.len(), "{file}: state length");
+        assert_eq!(
+            vec_of(&map["Theta_N"])[1] as usize,
+            x.len(),
+            "{file}: state length"
+        );
     }
     let cond = model.rkhs.as_ref().map_or(1.0, |term| {
         let (lo, hi) = symmetric_spectrum(&term.gram().matrix);
@@ -322,8 +407,17 @@ fn check_derivative(file: &str) {
     let s = model.derivative(num(&r["t"]), &x, &mut dx, &mut ws);
     let want = vec_of(&r["derivative"]);
     for (i, (&g, &w)) in dx.iter().zip(&want).enumerate() {
-        let tol = if i >= layout::THETA_N { TOL * cond } else { TOL };
-        assert_close(&format!("{file} ẋ[{i}] ({})", layout::component_name(i)), g, w, tol);
+        let tol = if i >= layout::THETA_N {
+            TOL * cond
+        } else {
+            TOL
+        };
+        assert_close(
+            &format!("{file} ẋ[{i}] ({})", layout::component_name(i)),
+            g,
+            w,
+            tol,
+        );
     }
     let v = Vector3::new(x[3], x[4], x[5]);
     check_intermediates(file, &s, &r["intermediates"], &model, &v);
@@ -389,8 +483,17 @@ fn check_rk4(file: &str) {
         sim.step();
         assert_close(&format!("{file} t_{k}"), sim.time_s(), times[k], TOL);
         for (i, (&g, &w)) in sim.state().iter().zip(want).enumerate() {
-            let tol = if i >= layout::THETA_N { TOL * cond } else { TOL };
-            assert_close(&format!("{file} x_{k}[{i}] ({})", layout::component_name(i)), g, w, tol);
+            let tol = if i >= layout::THETA_N {
+                TOL * cond
+            } else {
+                TOL
+            };
+            assert_close(
+                &format!("{file} x_{k}[{i}] ({})", layout::component_name(i)),
+                g,
+                w,
+                tol,
+            );
         }
     }
 }

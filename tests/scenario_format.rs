@@ -44,13 +44,19 @@ fn scenario_round_trips_through_json() {
 #[test]
 fn bad_type_names_the_field() {
     let e = error_of(r#"{"rkhs": {"length_scale": "wide"}}"#);
-    assert!(e.starts_with("rkhs.length_scale: invalid type: string \"wide\""), "{e}");
+    assert!(
+        e.starts_with("rkhs.length_scale: invalid type: string \"wide\""),
+        "{e}"
+    );
 }
 
 #[test]
 fn unknown_field_names_the_field() {
     let e = error_of(r#"{"outer_loop": {"dead_zon": 0.1}}"#);
-    assert!(e.starts_with("outer_loop.dead_zon: unknown field `dead_zon`"), "{e}");
+    assert!(
+        e.starts_with("outer_loop.dead_zon: unknown field `dead_zon`"),
+        "{e}"
+    );
     let e = error_of(r#"{"colour": "red"}"#);
     assert!(e.starts_with("colour: unknown field `colour`"), "{e}");
 }
@@ -71,7 +77,10 @@ fn empty_custom_centres_are_refused() {
 #[test]
 fn centre_with_two_components_is_refused() {
     let e = error_of(r#"{"rkhs": {"custom": {"centers": [[0,0,0],[1,2]]}}}"#);
-    assert!(e.starts_with("rkhs.custom.centers[1]: invalid length 2"), "{e}");
+    assert!(
+        e.starts_with("rkhs.custom.centers[1]: invalid length 2"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -81,8 +90,13 @@ fn coincident_centres_are_refused_with_a_clear_message() {
             "rkhs": {"custom": {"centers": [[0,0,0],[0.3,0,0],[0.3,0,0]]}}}"#,
     )
     .expect("the file itself is well formed");
-    let e = Simulation::new(s).expect_err("singular Gram matrix").to_string();
-    assert!(e.starts_with("rkhs.custom.centers: centres 1 and 2 coincide"), "{e}");
+    let e = Simulation::new(s)
+        .expect_err("singular Gram matrix")
+        .to_string();
+    assert!(
+        e.starts_with("rkhs.custom.centers: centres 1 and 2 coincide"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -101,25 +115,67 @@ fn other_validation_rules_name_their_field() {
     let cases = [
         (r#"{"schema_version": 2}"#, "schema_version: must be 1"),
         (r#"{"dt_s": 0}"#, "dt_s: must be > 0"),
-        (r#"{"horizon_s": 1.0005}"#, "horizon_s: must be an integer multiple"),
-        (r#"{"rkhs": {"cube": {"spacing": 0}}}"#, "rkhs.cube.spacing: must be > 0"),
-        (r#"{"rkhs": {"cube": {"n_per_axis": 0}}}"#, "rkhs.cube.n_per_axis: must be ≥ 1"),
-        (r#"{"rkhs": {"cube": {"n_per_axis": -3}}}"#, "rkhs.cube.n_per_axis: invalid value"),
-        (r#"{"rkhs": {"torus": {"radius": -0.1}}}"#, "rkhs.torus.radius: must be ≥ 0"),
-        (r#"{"rkhs": {"torus": {"n_rings": 0}}}"#, "rkhs.torus.n_rings: must be ≥ 1"),
-        (r#"{"outer_loop": {"q_diag": [1,1,1]}}"#, "outer_loop.q_diag: invalid length 3"),
-        (r#"{"inner_loop": {"q_diag": [1,1,1,1,1,1]}}"#, "inner_loop.q_diag: invalid length: too many elements"),
-        (r#"{"plant": {"drag_coefficients": [1,1]}}"#, "plant.drag_coefficients: invalid length 2"),
-        (r#"{"outer_loop": {"dead_zone": -0.1}}"#, "outer_loop.dead_zone: must be ≥ 0"),
+        (
+            r#"{"horizon_s": 1.0005}"#,
+            "horizon_s: must be an integer multiple",
+        ),
+        (
+            r#"{"rkhs": {"cube": {"spacing": 0}}}"#,
+            "rkhs.cube.spacing: must be > 0",
+        ),
+        (
+            r#"{"rkhs": {"cube": {"n_per_axis": 0}}}"#,
+            "rkhs.cube.n_per_axis: must be ≥ 1",
+        ),
+        (
+            r#"{"rkhs": {"cube": {"n_per_axis": -3}}}"#,
+            "rkhs.cube.n_per_axis: invalid value",
+        ),
+        (
+            r#"{"rkhs": {"torus": {"radius": -0.1}}}"#,
+            "rkhs.torus.radius: must be ≥ 0",
+        ),
+        (
+            r#"{"rkhs": {"torus": {"n_rings": 0}}}"#,
+            "rkhs.torus.n_rings: must be ≥ 1",
+        ),
+        (
+            r#"{"outer_loop": {"q_diag": [1,1,1]}}"#,
+            "outer_loop.q_diag: invalid length 3",
+        ),
+        (
+            r#"{"inner_loop": {"q_diag": [1,1,1,1,1,1]}}"#,
+            "inner_loop.q_diag: invalid length: too many elements",
+        ),
+        (
+            r#"{"plant": {"drag_coefficients": [1,1]}}"#,
+            "plant.drag_coefficients: invalid length 2",
+        ),
+        (
+            r#"{"outer_loop": {"dead_zone": -0.1}}"#,
+            "outer_loop.dead_zone: must be ≥ 0",
+        ),
         (r#"{"plant": {"mass_kg": 0}}"#, "plant.mass_kg: must be > 0"),
-        (r#"{"controller": {"kind": "pid"}}"#, "controller.kind: unknown variant `pid`"),
-        (r#"{"outer_loop": {"ki": 100}}"#, "outer_loop.ki: the reference model"),
-        (r#"{"rkhs": {"cube": {"n_per_axis": 13}}}"#, "rkhs.cube: 2197 centres requested"),
+        (
+            r#"{"controller": {"kind": "pid"}}"#,
+            "controller.kind: unknown variant `pid`",
+        ),
+        (
+            r#"{"outer_loop": {"ki": 100}}"#,
+            "outer_loop.ki: the reference model",
+        ),
+        (
+            r#"{"rkhs": {"cube": {"n_per_axis": 13}}}"#,
+            "rkhs.cube: 2197 centres requested",
+        ),
         (r#"{"horizon_s": 1.0"#, ".: EOF while parsing"),
         (r#"{} {}"#, ".: trailing characters"),
     ];
     for (json, prefix) in cases {
         let e = error_of(json);
-        assert!(e.starts_with(prefix), "{json}: expected `{prefix}…`, got `{e}`");
+        assert!(
+            e.starts_with(prefix),
+            "{json}: expected `{prefix}…`, got `{e}`"
+        );
     }
 }

@@ -16,11 +16,29 @@ fn default_scenarios_fly_the_whole_horizon() {
             panic!("{name} diverged: {:?}", result.metrics);
         };
         assert_eq!(m.n_steps, 40_000, "{name}");
-        assert!(m.min_thrust_n > 0.8 * 9.81 && m.max_thrust_n < 1.2 * 9.81, "{name}: thrust {}..{} N", m.min_thrust_n, m.max_thrust_n);
-        assert!(m.min_mg_minus_mu_z > 0.0, "{name}: m g − μ_z = {}", m.min_mg_minus_mu_z);
-        assert!(m.max_abs_roll_rad < 0.4 && m.max_abs_pitch_rad < 0.4, "{name}: |φ| {} |θ| {}", m.max_abs_roll_rad, m.max_abs_pitch_rad);
+        assert!(
+            m.min_thrust_n > 0.8 * 9.81 && m.max_thrust_n < 1.2 * 9.81,
+            "{name}: thrust {}..{} N",
+            m.min_thrust_n,
+            m.max_thrust_n
+        );
+        assert!(
+            m.min_mg_minus_mu_z > 0.0,
+            "{name}: m g − μ_z = {}",
+            m.min_mg_minus_mu_z
+        );
+        assert!(
+            m.max_abs_roll_rad < 0.4 && m.max_abs_pitch_rad < 0.4,
+            "{name}: |φ| {} |θ| {}",
+            m.max_abs_roll_rad,
+            m.max_abs_pitch_rad
+        );
         assert!(m.max_error < 1.0, "{name}: max ‖e‖ = {}", m.max_error);
-        assert!(m.rms_position_error_user_ss < 0.2, "{name}: rms position error {}", m.rms_position_error_user_ss);
+        assert!(
+            m.rms_position_error_user_ss < 0.2,
+            "{name}: rms position error {}",
+            m.rms_position_error_user_ss
+        );
     }
 }
 
@@ -35,7 +53,11 @@ fn cli_run_prints_the_result_json() {
         .current_dir(common::root())
         .output()
         .expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
     assert_eq!(v["scenario_file"], "scenarios/sine__rkhs_cube.json");
     assert_eq!(v["scenario"]["controller"]["kind"], "rkhs_cube");
@@ -60,9 +82,14 @@ fn cli_run_without_a_file_runs_the_builtin_default() {
         .arg("100")
         .output()
         .expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&result).expect("result written")).expect("JSON");
+        serde_json::from_str(&std::fs::read_to_string(&result).expect("result written"))
+            .expect("JSON");
     assert_eq!(v["scenario_file"], "builtin:default");
     assert_eq!(v["metrics"]["n_steps"], 40_000);
     let csv = std::fs::read_to_string(&series).expect("series written");
@@ -87,7 +114,10 @@ fn cli_rejects_an_invalid_scenario_with_the_field_path() {
     let out = cli().arg("run").arg(&bad).output().expect("runs");
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("rkhs.length_scale: must be > 0, got -1"), "{err}");
+    assert!(
+        err.contains("rkhs.length_scale: must be > 0, got -1"),
+        "{err}"
+    );
     let out = cli().args(["run", "--frobnicate"]).output().expect("runs");
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);

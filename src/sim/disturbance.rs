@@ -55,7 +55,11 @@ impl Waveform {
             } => {
                 let phase = t / period_s;
                 let w = 2.0 * (phase - (phase + 0.5).floor()).abs();
-                if w == 0.0 { 0.0 } else { amplitude_n * w.powf(exponent) }
+                if w == 0.0 {
+                    0.0
+                } else {
+                    amplitude_n * w.powf(exponent)
+                }
             }
             Self::Square {
                 amplitude_n,

@@ -95,7 +95,7 @@ impl History {
     pub fn offer(&mut self, k: u64, x: &[f64], s: &Signals) {
         self.pending_adapt |= s.adapt;
         self.pending_adapt_rot |= s.adapt_rot;
-        if k % self.stride != 0 {
+        if !k.is_multiple_of(self.stride) {
             return;
         }
         let v3 = |at: usize| Vector3::new(x[at], x[at + 1], x[at + 2]);
@@ -140,7 +140,7 @@ impl History {
         for (i, s) in self.samples.iter().enumerate() {
             carry |= s.adapt;
             carry_rot |= s.adapt_rot;
-            if s.step % stride == 0 {
+            if s.step.is_multiple_of(stride) {
                 kept.push(HistorySample {
                     adapt: carry,
                     adapt_rot: carry_rot,

@@ -30,7 +30,7 @@ pub struct Rk4 {
 impl Rk4 {
     /// Buffers for states of length `n`, one block.
     pub fn new(n: usize) -> Self {
-        Self::with_blocks(vec![0..n])
+        Self::with_blocks(std::iter::once(0..n).collect())
     }
 
     /// Buffers for a state partitioned into contiguous `blocks` (at most 32, covering `0..n`).
@@ -191,7 +191,13 @@ mod tests {
             let mut plain = Rk4::new(4);
             for k in 0..50 {
                 let t = k as f64 * 0.01;
-                sparse.step(t, 0.01, &mut a, rhs, |&frozen| if frozen { 0b10 } else { 0 });
+                sparse.step(
+                    t,
+                    0.01,
+                    &mut a,
+                    rhs,
+                    |&frozen| if frozen { 0b10 } else { 0 },
+                );
                 plain.step(t, 0.01, &mut b, dense, |_| 0);
                 assert_eq!(a, b, "x0 = {x0}, step {k}");
             }

@@ -81,7 +81,11 @@ impl OuterLoop {
 
     /// `λ_min(Q)`.
     pub fn lambda_min_q(&self) -> f64 {
-        self.q.diagonal().iter().copied().fold(f64::INFINITY, f64::min)
+        self.q
+            .diagonal()
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Command `r_cmd = m_est (k_p r_u + k_d v_u − k_i ξ + a_u)` [N] (SPEC eq. 6.2).

@@ -778,51 +778,51 @@ fn strip_location(message: &str) -> String {
 
 // Helpers that turn a failed bound into a field-path error.
 fn finite(path: &str, x: f64) -> Result<(), ScenarioError> {
-        if x.is_finite() {
-            Ok(())
-        } else {
-            Err(ScenarioError::new(path, format!("must be finite, got {x}")))
-        }
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(path, format!("must be finite, got {x}")))
     }
+}
 
 fn positive(path: &str, x: f64) -> Result<(), ScenarioError> {
-        if x.is_finite() && x > 0.0 {
-            Ok(())
-        } else {
-            Err(ScenarioError::new(path, format!("must be > 0, got {x}")))
-        }
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(path, format!("must be > 0, got {x}")))
     }
+}
 
 fn non_negative(path: &str, x: f64) -> Result<(), ScenarioError> {
-        if x.is_finite() && x >= 0.0 {
-            Ok(())
-        } else {
-            Err(ScenarioError::new(path, format!("must be ≥ 0, got {x}")))
-        }
+    if x.is_finite() && x >= 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(path, format!("must be ≥ 0, got {x}")))
     }
+}
 
 fn at_least_one(path: &str, n: u32) -> Result<(), ScenarioError> {
-        if n >= 1 {
-            Ok(())
-        } else {
-            Err(ScenarioError::new(path, format!("must be ≥ 1, got {n}")))
-        }
+    if n >= 1 {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(path, format!("must be ≥ 1, got {n}")))
     }
+}
 
 fn each_finite(path: &str, xs: &[f64]) -> Result<(), ScenarioError> {
-        xs.iter()
-            .enumerate()
-            .try_for_each(|(k, &x)| finite(&format!("{path}[{k}]"), x))
-    }
+    xs.iter()
+        .enumerate()
+        .try_for_each(|(k, &x)| finite(&format!("{path}[{k}]"), x))
+}
 
 fn each_positive(path: &str, xs: &[f64]) -> Result<(), ScenarioError> {
-        xs.iter()
-            .enumerate()
-            .try_for_each(|(k, &x)| positive(&format!("{path}[{k}]"), x))
-    }
+    xs.iter()
+        .enumerate()
+        .try_for_each(|(k, &x)| positive(&format!("{path}[{k}]"), x))
+}
 
 fn each_non_negative(path: &str, xs: &[f64]) -> Result<(), ScenarioError> {
-        xs.iter()
-            .enumerate()
-            .try_for_each(|(k, &x)| non_negative(&format!("{path}[{k}]"), x))
-    }
+    xs.iter()
+        .enumerate()
+        .try_for_each(|(k, &x)| non_negative(&format!("{path}[{k}]"), x))
+}

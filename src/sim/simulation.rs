@@ -232,7 +232,12 @@ impl Simulation {
             .enumerate()
             .filter(|(_, v)| v.is_finite())
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-            .map(|(i, v)| format!("; largest finite state {} = {v:.3e}", layout::component_name(i)))
+            .map(|(i, v)| {
+                format!(
+                    "; largest finite state {} = {v:.3e}",
+                    layout::component_name(i)
+                )
+            })
             .unwrap_or_default();
         format!(
             "state {} became {}{largest}; one step earlier ‖e‖ = {:.3e}, ‖e_ω‖ = {:.3e} rad/s, \

@@ -711,7 +711,6 @@ fn label_keys(axes: &[SweepAxis]) -> Vec<String> {
 }
 
 #[cfg(test)]
-#[expect(clippy::unwrap_used, reason = "a failed unwrap is a failed test")]
 mod tests {
     use super::*;
     use serde_json::json;

@@ -230,7 +230,7 @@ pub fn curves(
                     continue;
                 };
                 (
-                    format!("{}", s.controller.kind.as_str()),
+                    s.controller.kind.as_str().to_owned(),
                     theme::controller_color(s.controller.kind),
                     [n, norm],
                 )

@@ -161,7 +161,8 @@ pub fn rate_error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
 pub fn gains_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
     time_plot("gain_norms", "‖gain‖_F", "", height).show(ui, |plot| {
         let Some(run) = wb.focused() else { return };
-        let curves: [(&str, fn(&HistorySample) -> f64, Color32); 7] = [
+        type Curve = (&'static str, fn(&HistorySample) -> f64, Color32);
+        let curves: [Curve; 7] = [
             ("K̂x", |s| s.gains.kx, Color32::from_rgb(230, 120, 40)),
             ("K̂r", |s| s.gains.kr, Color32::from_rgb(240, 200, 60)),
             ("Θ̂", |s| s.gains.theta, Color32::from_rgb(200, 80, 80)),

@@ -8,7 +8,7 @@ use crate::egui::{self, Color32};
 use crate::sim::StaticDiagnostics;
 use crate::sim::rkhs::diagnostics::PlaneSlice;
 use crate::workbench::Workbench;
-use egui_plot::{Heatmap, Line, Plot, PlotPoint, Points};
+use egui_plot::{Line, Plot, PlotImage, PlotPoint, Points};
 
 /// Planes offered, as `(u, w, label)`.
 pub const PLANES: [(usize, usize, &str); 3] = [
@@ -23,7 +23,7 @@ const AXIS_NAMES: [&str; 3] = ["v_x [m/s]", "v_y [m/s]", "v_z [m/s]"];
 pub const HALF_EXTENT_MPS: f64 = 0.7;
 
 /// Settings of the view and the last computed map.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct PowerMapState {
     /// Whether the window is open.
     pub open: bool,
@@ -34,6 +34,9 @@ pub struct PowerMapState {
     /// Cells per side.
     pub cells: usize,
     cache: Option<(CacheKey, Vec<f64>)>,
+    /// The map as a texture, rebuilt with the cache (a texture costs one quad per frame; a plot
+    /// heat map lays out a label per cell every frame).
+    texture: Option<egui::TextureHandle>,
 }
 
 impl Default for PowerMapState {
@@ -42,8 +45,9 @@ impl Default for PowerMapState {
             open: false,
             plane: 0,
             offset_mps: 0.0,
-            cells: 72,
+            cells: 96,
             cache: None,
+            texture: None,
         }
     }
 }
@@ -87,6 +91,7 @@ impl PowerMapState {
         if self.cache.as_ref().map(|(k, _)| k) != Some(&key) {
             let values = term.power_function_slice(&self.slice());
             self.cache = Some((key, values));
+            self.texture = None;
         }
         self.cache.as_ref().map(|(_, v)| v.as_slice())
     }
@@ -100,8 +105,10 @@ pub fn power_map_window(
     diagnostics: Option<&StaticDiagnostics>,
 ) {
     let mut open = state.open;
+    let right = ctx.content_rect().right();
     egui::Window::new("Power function P_N")
         .open(&mut open)
+        .default_pos([right - 450.0, 90.0])
         .default_size([430.0, 480.0])
         .show(ctx, |ui| power_map_ui(ui, state, wb, diagnostics));
     state.open = open;
@@ -146,9 +153,6 @@ fn power_map_ui(
     let Some(run) = wb.focused() else { return };
     let ell = run.sim.scenario().rkhs.length_scale;
     let normal = slice.normal();
-    let palette: Vec<Color32> = (0..=16)
-        .map(|i| theme::weight_color(i as f32 / 16.0))
-        .collect();
     let near: Vec<[f64; 2]> = run
         .sim
         .centers()
@@ -164,6 +168,21 @@ fn power_map_ui(
         })
         .collect();
     let size = (2.0 * HALF_EXTENT_MPS) as f32;
+    let [nu, nw] = slice.cells;
+    let texture = state
+        .texture
+        .get_or_insert_with(|| {
+            // Image rows run top to bottom; map row j = 0 is the lowest w.
+            let pixels = (0..nw)
+                .rev()
+                .flat_map(|j| (0..nu).map(move |i| (i, j)))
+                .map(|(i, j)| theme::weight_color(values[j * nu + i] as f32))
+                .collect();
+            let image = egui::ColorImage::new([nu, nw], pixels);
+            ui.ctx()
+                .load_texture("power_map", image, egui::TextureOptions::NEAREST)
+        })
+        .clone();
     Plot::new("power_map")
         .data_aspect(1.0)
         .x_axis_label(AXIS_NAMES[slice.u])
@@ -177,15 +196,12 @@ fn power_map_ui(
             Some(format!("({:.3}, {:.3}) m/s", p.x, p.y))
         })
         .show(ui, |plot| {
-            plot.heatmap(
-                Heatmap::new(values, slice.cells[0])
-                    .range(0.0, 1.0)
-                    .palette(&palette)
-                    .show_labels(false)
-                    .at(PlotPoint::new(slice.lo[0], slice.lo[1]))
-                    .size(size, size)
-                    .name("P_N"),
-            );
+            plot.image(PlotImage::new(
+                "P_N",
+                texture.id(),
+                PlotPoint::new(0.0, 0.0),
+                egui::vec2(size, size),
+            ));
             plot.line(
                 Line::new("user velocity curve", curve)
                     .color(theme::USER)

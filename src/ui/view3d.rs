@@ -232,13 +232,12 @@ pub fn velocity_view_ui(
     if response.drag_started() {
         let origin = ui.input(|i| i.pointer.press_origin()).or(pointer);
         let picked = origin.and_then(|p| pick_center(&projected, p));
-        if let (Some(i), Some(o)) = (picked, origin) {
-            if let (Some(run), Some(Some(screen))) = (wb.focused(), projected.get(i)) {
-                if let Some(c) = run.sim.centers().get(i) {
-                    interaction.dragging = Some((i, f32x3(c), *screen - o));
-                    interaction.selected = Some(i);
-                }
-            }
+        if let (Some(i), Some(o)) = (picked, origin)
+            && let (Some(run), Some(Some(screen))) = (wb.focused(), projected.get(i))
+            && let Some(c) = run.sim.centers().get(i)
+        {
+            interaction.dragging = Some((i, f32x3(c), *screen - o));
+            interaction.selected = Some(i);
         }
     }
     if response.clicked() {
@@ -246,18 +245,18 @@ pub fn velocity_view_ui(
     }
     match interaction.dragging {
         Some((index, anchor, offset)) => {
-            if let Some(p) = pointer.or_else(|| ui.input(|i| i.pointer.latest_pos())) {
-                if let Some(target) = camera.point_on_view_plane(anchor, p + offset, rect) {
-                    let current = wb
-                        .focused()
-                        .and_then(|r| r.sim.centers().get(index))
-                        .map(f32x3);
-                    if current != Some(target) {
-                        commands.push(Command::MoveCenter {
-                            index,
-                            position: target.map(f64::from),
-                        });
-                    }
+            if let Some(p) = pointer.or_else(|| ui.input(|i| i.pointer.latest_pos()))
+                && let Some(target) = camera.point_on_view_plane(anchor, p + offset, rect)
+            {
+                let current = wb
+                    .focused()
+                    .and_then(|r| r.sim.centers().get(index))
+                    .map(f32x3);
+                if current != Some(target) {
+                    commands.push(Command::MoveCenter {
+                        index,
+                        position: target.map(f64::from),
+                    });
                 }
             }
             if response.drag_stopped() || !response.dragged() {
@@ -341,8 +340,10 @@ pub fn velocity_view_ui(
         ["v_x [m/s]", "v_y [m/s]", "v_z [m/s]"],
     );
 
-    if let (Some(i), Some(run)) = (interaction.hovered.or(interaction.selected), wb.focused()) {
-        if let (Some(c), Some(w)) = (run.sim.centers().get(i), run.sim.center_weights(i)) {
+    if let (Some(i), Some(run)) = (interaction.hovered.or(interaction.selected), wb.focused())
+        && let (Some(c), Some(w)) = (run.sim.centers().get(i), run.sim.center_weights(i))
+    {
+        {
             let text = format!(
                 "centre {i}: ξ = [{:.3}, {:.3}, {:.3}] m/s\nweights Θ̂_N[{i}] = [{:.3}, {:.3}, {:.3}]",
                 c.x, c.y, c.z, w[0], w[1], w[2]

@@ -48,7 +48,10 @@ pub fn default_scenarios() -> Vec<(String, Scenario)> {
         .filter(|n| n.ends_with(".json"))
         .collect();
     names.sort();
-    names.into_iter().map(|n| (n.clone(), scenario(&n))).collect()
+    names
+        .into_iter()
+        .map(|n| (n.clone(), scenario(&n)))
+        .collect()
 }
 
 /// A JSON number.

@@ -41,7 +41,10 @@ impl fmt::Display for GramError {
                 "centres {i} and {j} coincide (distance {distance:.3e} m/s): the Gram matrix is singular"
             ),
             Self::NotPositiveDefinite => {
-                write!(f, "the Gram matrix is not positive definite (Cholesky failed)")
+                write!(
+                    f,
+                    "the Gram matrix is not positive definite (Cholesky failed)"
+                )
             }
             Self::IllConditioned { condition_number } => write!(
                 f,
@@ -67,8 +70,16 @@ pub struct Gram {
 /// Smallest and largest eigenvalue of a symmetric matrix.
 pub fn symmetric_spectrum(m: &DMatrix<f64>) -> (f64, f64) {
     let eig = m.clone().symmetric_eigen();
-    let lo = eig.eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = eig.eigenvalues.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lo = eig
+        .eigenvalues
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let hi = eig
+        .eigenvalues
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
     (lo, hi)
 }
 
@@ -82,7 +93,8 @@ impl Gram {
         if n == 0 {
             return Err(GramError::Empty);
         }
-        if let Some((i, j, distance)) = closest_pair_below(centers, COINCIDENT_FRACTION * length_scale)
+        if let Some((i, j, distance)) =
+            closest_pair_below(centers, COINCIDENT_FRACTION * length_scale)
         {
             return Err(GramError::Coincident { i, j, distance });
         }
@@ -94,7 +106,9 @@ impl Gram {
         let l_diag = chol.l_dirty().diagonal();
         let (lo, hi) = l_diag
             .iter()
-            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &d| (lo.min(d), hi.max(d)));
+            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &d| {
+                (lo.min(d), hi.max(d))
+            });
         let bound = (hi / lo).powi(2);
         if !bound.is_finite() || bound > MAX_CONDITION_NUMBER {
             return Err(GramError::IllConditioned {
@@ -120,10 +134,7 @@ impl Gram {
 }
 
 /// The first pair of centres closer than `tolerance`, if any.
-pub fn closest_pair_below(
-    centers: &[Vector3<f64>],
-    tolerance: f64,
-) -> Option<(usize, usize, f64)> {
+pub fn closest_pair_below(centers: &[Vector3<f64>], tolerance: f64) -> Option<(usize, usize, f64)> {
     for i in 0..centers.len() {
         for j in i + 1..centers.len() {
             let d = (centers[i] - centers[j]).norm();

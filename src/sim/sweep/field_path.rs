@@ -190,7 +190,6 @@ fn merge(node: &mut Value, value: Value) {
 }
 
 #[cfg(test)]
-#[expect(clippy::unwrap_used, reason = "a failed unwrap is a failed test")]
 mod tests {
     use super::*;
     use serde_json::json;

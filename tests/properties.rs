@@ -275,3 +275,39 @@ fn power_function_slice_vanishes_at_centres_and_is_one_far_away() {
     assert_eq!(p[19], 1.0, "P_N outside every support");
     assert!(p.iter().all(|x| (0.0..=1.0).contains(x)));
 }
+
+#[test]
+fn grid_lookup_and_dense_diagnostics_agree_with_the_direct_formulas() {
+    // N = 216 ≥ 64 uses the centre grid for k(v) and, with ℓ = 0.8 over a 0.8 extent (all centres
+    // active), the dense block product for sup P_N; both must match the definitions.
+    use rkhs_mrac::sim::rkhs::layout::cube_centers;
+    use rkhs_mrac::sim::scenario::CubeConfig;
+    let centers = cube_centers(&CubeConfig {
+        n_per_axis: 6,
+        spacing: 0.16,
+        center: [0.0; 3],
+    });
+    for ell in [0.8, 0.32] {
+        let term = RkhsTerm::new(centers.clone(), ell).expect("distinct");
+        let mut seed = 5;
+        let mut worst: f64 = 0.0;
+        let mut probes = Vec::new();
+        for _ in 0..300 {
+            let v = Vector3::new(lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)) * 0.6;
+            let k = term.kernel_vector(&v);
+            for (i, c) in term.centers().iter().enumerate() {
+                assert_eq!(k[i], kernel(&v, c, ell), "k_{i}({v:?}), ℓ = {ell}");
+            }
+            let direct = 1.0 - k.dot(&(&term.gram().inverse * &k));
+            worst = worst.max(direct.max(0.0));
+            probes.push(v);
+        }
+        let sup = term.power_sup(probes.iter());
+        let (lo, hi) = symmetric_spectrum(&term.gram().matrix);
+        assert!(
+            (sup * sup - worst).abs() <= 1e-12 * hi / lo,
+            "ℓ = {ell}: sup P_N² = {:e}, direct {worst:e}",
+            sup * sup
+        );
+    }
+}

@@ -5,7 +5,13 @@ use super::RkhsTerm;
 use super::gram::{min_separation, symmetric_spectrum};
 use crate::sim::scenario::DiagnosticsConfig;
 use crate::sim::trajectory::Trajectory;
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, Vector3};
+
+/// Fewest centres for which the dense block product of [`RkhsTerm::power_sup`] is considered.
+const DENSE_MIN_CENTERS: usize = 64;
+
+/// Points per dense block (`N × 512` doubles: 4 MB at N = 1000).
+const DENSE_BLOCK: usize = 512;
 use serde::{Deserialize, Serialize};
 
 /// The sampled velocity domain `X` of (7.8).
@@ -164,13 +170,56 @@ impl RkhsTerm {
     }
 
     /// `sup P_N` over the points (7.10).
+    ///
+    /// Each point costs `n_active²` through the sparse `k(x)`; when most centres are active at
+    /// once (a large cube under a wide kernel) the points are instead taken in blocks and
+    /// `K⁻¹ [k(x_1) … k(x_B)]` is one dense matrix product, which is many times faster per
+    /// multiply-add (for N = 1000 with every centre active: seconds instead of tens of seconds).
     pub fn power_sup<'a>(&self, points: impl IntoIterator<Item = &'a Vector3<f64>>) -> f64 {
+        let points: Vec<&Vector3<f64>> = points.into_iter().collect();
         let mut active = Vec::new();
-        points
-            .into_iter()
-            .map(|x| self.power_function_squared(x, &mut active))
-            .fold(0.0, f64::max)
-            .sqrt()
+        let n = self.len();
+        let step = (points.len() / 256).max(1);
+        let sampled: Vec<usize> = points
+            .iter()
+            .step_by(step)
+            .map(|x| {
+                self.kernel_vector_sparse(x, &mut active);
+                active.len()
+            })
+            .collect();
+        let mean_active = sampled.iter().sum::<usize>() as f64 / sampled.len().max(1) as f64;
+        let p2 = if n >= DENSE_MIN_CENTERS && mean_active > 0.5 * n as f64 {
+            self.power_squared_dense(&points)
+        } else {
+            points
+                .iter()
+                .map(|x| self.power_function_squared(x, &mut active))
+                .fold(0.0, f64::max)
+        };
+        p2.sqrt()
+    }
+
+    /// `max_x P_N(x)²` with `K⁻¹ k(x)` formed for blocks of points by one matrix product.
+    fn power_squared_dense(&self, points: &[&Vector3<f64>]) -> f64 {
+        let n = self.len();
+        let mut active = Vec::new();
+        let mut sup = 0.0_f64;
+        for block in points.chunks(DENSE_BLOCK) {
+            let mut k = DMatrix::<f64>::zeros(n, block.len());
+            for (b, x) in block.iter().enumerate() {
+                self.kernel_vector_sparse(x, &mut active);
+                for a in &active {
+                    k[(a.index, b)] = a.value;
+                }
+            }
+            let w = &self.gram().inverse * &k;
+            for b in 0..block.len() {
+                let quad = k.column(b).dot(&w.column(b));
+                sup = sup.max((1.0 - quad).max(0.0));
+            }
+        }
+        sup
     }
 
     /// All §7.5 diagnostics; `norm_pb = ‖PB‖₂` and `lambda_min_q = λ_min(Q)` come from the outer loop.

@@ -2,16 +2,19 @@
 //!
 //! The kernel input is the vehicle velocity `v` (3-D). Because the kernel has compact support, only
 //! the centres within one length scale of `v` contribute: [`RkhsTerm::kernel_vector_sparse`] lists
-//! those ("active") centres and everything downstream multiplies only them, so one evaluation
-//! costs `O(N)` distance checks plus `O(N · n_active)` for `K⁻¹ k(v)` (and only while the dead zone
-//! is open).
+//! those ("active") centres and everything downstream multiplies only them. A uniform grid over the
+//! centres ([`grid::CenterGrid`], for `N ≥ 64`) finds the candidates without checking all `N`, so one
+//! evaluation costs `O(n_active)` for `k(v)` and `Θ̂_Nᵀ k(v)`, plus `O(N · n_active)` for
+//! `K⁻¹ k(v)` — only while the dead zone is open.
 
 pub mod diagnostics;
 pub mod gram;
+pub mod grid;
 pub mod kernel;
 pub mod layout;
 
 use gram::{Gram, GramError};
+use grid::CenterGrid;
 use kernel::wendland;
 use nalgebra::{DVector, Vector3};
 
@@ -34,16 +37,19 @@ pub struct RkhsTerm {
     centers: Vec<Vector3<f64>>,
     length_scale: f64,
     gram: Gram,
+    grid: Option<CenterGrid>,
 }
 
 impl RkhsTerm {
     /// Builds `K` and `K⁻¹` for the centres (SPEC §7.4).
     pub fn new(centers: Vec<Vector3<f64>>, length_scale: f64) -> Result<Self, GramError> {
         let gram = Gram::new(&centers, length_scale)?;
+        let grid = CenterGrid::new(&centers, length_scale);
         Ok(Self {
             centers,
             length_scale,
             gram,
+            grid,
         })
     }
 
@@ -77,12 +83,31 @@ impl RkhsTerm {
     pub fn kernel_vector_sparse(&self, v: &Vector3<f64>, out: &mut Vec<ActiveCenter>) {
         out.clear();
         let l2 = self.length_scale * self.length_scale;
-        for (index, c) in self.centers.iter().enumerate() {
+        let value_at = |c: &Vector3<f64>| {
             let d2 = (v - c).norm_squared();
             if d2 < l2 {
-                let value = wendland(d2.sqrt() / self.length_scale);
-                if value > 0.0 {
-                    out.push(ActiveCenter { index, value });
+                wendland(d2.sqrt() / self.length_scale)
+            } else {
+                0.0
+            }
+        };
+        match &self.grid {
+            Some(grid) => {
+                // Candidates first (`out` doubles as the scratch list), in index order, then the
+                // ones inside the support keep their kernel value.
+                grid.for_each_candidate(v, |index| out.push(ActiveCenter { index, value: 0.0 }));
+                out.sort_unstable_by_key(|a| a.index);
+                out.retain_mut(|a| {
+                    a.value = value_at(&self.centers[a.index]);
+                    a.value > 0.0
+                });
+            }
+            None => {
+                for (index, c) in self.centers.iter().enumerate() {
+                    let value = value_at(c);
+                    if value > 0.0 {
+                        out.push(ActiveCenter { index, value });
+                    }
                 }
             }
         }

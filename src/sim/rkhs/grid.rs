@@ -29,7 +29,7 @@ impl CenterGrid {
     /// Bins the centres into cells at least `length_scale` wide; `None` if the centres are too few
     /// for a grid to pay off (or not finite).
     pub fn new(centers: &[Vector3<f64>], length_scale: f64) -> Option<Self> {
-        if centers.len() < MIN_CENTERS_FOR_GRID || !(length_scale > 0.0) {
+        if centers.len() < MIN_CENTERS_FOR_GRID || length_scale.is_nan() || length_scale <= 0.0 {
             return None;
         }
         let mut lo = centers[0];

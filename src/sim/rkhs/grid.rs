@@ -26,8 +26,8 @@ pub struct CenterGrid {
 }
 
 impl CenterGrid {
-    /// Bins the centres into cells at least `length_scale` wide; `None` if the centres are too few
-    /// for a grid to pay off (or not finite).
+    /// Bins the centres into cells at least `length_scale` wide; `None` if a grid would not pay
+    /// off: too few centres, or a kernel so wide that the 3×3×3 block always covers every cell.
     pub fn new(centers: &[Vector3<f64>], length_scale: f64) -> Option<Self> {
         if centers.len() < MIN_CENTERS_FOR_GRID || length_scale.is_nan() || length_scale <= 0.0 {
             return None;
@@ -50,6 +50,10 @@ impl CenterGrid {
             }
             cell *= 2.0;
         };
+        if dims.iter().all(|&d| d <= 3) {
+            // Every query would visit every cell: the grid cannot prune anything.
+            return None;
+        }
         let mut grid = Self {
             origin: lo,
             cell,

@@ -272,7 +272,7 @@ impl RkhsMracApp {
                 commands.push(Command::Reset);
             }
             if ui
-                .button("Step 10 ms")
+                .button("Step")
                 .on_hover_text("Advance every run by 10 simulated milliseconds")
                 .clicked()
             {
@@ -314,9 +314,9 @@ impl RkhsMracApp {
                 .stats
                 .sim_ms()
                 .map_or("–".to_owned(), |f| format!("{f:.1}"));
-            ui.label(egui::RichText::new(format!("frame {frame} ms · sim {sim} ms")).weak())
+            ui.label(egui::RichText::new(format!("{frame} ms/frame")).weak())
                 .on_hover_text(format!(
-                    "Median CPU time per frame and time spent stepping the simulations \
+                    "Median CPU time per frame; {sim} ms of it stepping the simulations \
                      ({} fixed steps per run last frame).",
                     self.stats.last_steps
                 ));
@@ -366,12 +366,12 @@ fn status_summary_ui(ui: &mut egui::Ui, wb: &Workbench) {
         let color = theme::controller_color(kind);
         let name = theme::controller_label(kind);
         match status {
-            Status::Running => {
-                ui.label(egui::RichText::new(format!("{name}: running")).color(color))
-            }
-            Status::Finished => {
-                ui.label(egui::RichText::new(format!("{name}: finished")).color(color))
-            }
+            Status::Running => ui
+                .label(egui::RichText::new(format!("● {name}")).color(color))
+                .on_hover_text("running"),
+            Status::Finished => ui
+                .label(egui::RichText::new(format!("✓ {name}")).color(color))
+                .on_hover_text("finished: reached the horizon"),
             Status::Diverged { t_s, reason } => ui
                 .label(
                     egui::RichText::new(format!("{name}: diverged at t = {t_s:.3} s"))

@@ -105,7 +105,7 @@ fn pause_stops_time_and_reset_restarts() {
     assert!(t > 0.0);
     h.run_steps(10);
     assert_eq!(h.state().workbench().time_s(), t, "paused");
-    h.get_by_label("Step 10 ms").click();
+    h.get_by_label("Step").click();
     h.run_steps(1);
     assert!((h.state().workbench().time_s() - (t + 0.01)).abs() < 1e-9);
     h.get_by_label("Reset").click();

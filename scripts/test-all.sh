@@ -59,7 +59,8 @@ step_native() {
 }
 
 step_web() {
-    trunk build --release
+    # (no anyhow backtrace of trunk's own on a compile error: the cargo message is what matters)
+    RUST_LIB_BACKTRACE=0 trunk build --release
     ls -l dist/*.wasm
     tests/e2e/browser.sh dist
 }

@@ -7,8 +7,9 @@
 //  2. wait (polling screenshots) until the canvas is non-blank and #loading_text is gone — the app
 //     removes it once started (src/app.rs `start_web`); fail at once on a panic, a page error, the
 //     page's #panic_area becoming visible, or a start-up error written into #loading_text;
-//  3. take an idle pair of screenshots (to measure how much the app changes by itself), then drag
-//     the mouse across the canvas and assert that the drag changed clearly more pixels;
+//  3. move the mouse along the drag path without the button (the control: what changes by itself,
+//     e.g. a running simulation, and by hovering), then drag along the same path, and assert that
+//     the drag changed clearly more pixels near the path than the control did;
 //  4. save the screenshots into $SCREENSHOT_DIR (default target/e2e/).
 //
 // Environment (all optional):
@@ -17,10 +18,13 @@
 //   LOAD_TIMEOUT_MS        how long to wait for the first non-blank frame (default 180000)
 //   DRAG_AT                drag start as fractions of the canvas "fx,fy" (default "0.5,0.5")
 //   DRAG_BY                drag vector in CSS pixels "dx,dy" (default "200,0")
-//   DRAG_STEPS             mouse-move steps of the drag (default 20)
+//   DRAG_STEPS             mouse-move steps of the drag (default 10)
+//   DRAG_REGION            compared region as fractions of the canvas "x0,y0,x1,y1"
+//                          (default: the drag path's bounding box ± DRAG_MARGIN px)
+//   DRAG_MARGIN            see DRAG_REGION (default 150)
 //   DRAG_CHECK             "0" = report the drag difference but do not assert it (default "1")
-//   DRAG_MIN_CHANGED       pixels the drag must change at least (default 500)
-//   DRAG_IDLE_FACTOR       the drag must change > factor × what the same time idle changed (default 1.5)
+//   DRAG_MIN_CHANGED       pixels in the region the drag must change at least (default 500)
+//   DRAG_IDLE_FACTOR       the drag must change > factor × what the control changed (default 1.5)
 //   MIN_COLOURS            distinct colours a non-blank canvas has at least (default 8)
 //   MIN_FOREGROUND_PIXELS  pixels that differ from the most common colour, at least (default 100)
 //   PIXEL_TOLERANCE        per-channel difference below which two pixels count as equal (default 8)
@@ -44,7 +48,8 @@ const executablePath = env.CHROMIUM || '/usr/bin/chromium';
 const loadTimeoutMs = num('LOAD_TIMEOUT_MS', 180000);
 const [dragFx, dragFy] = pair('DRAG_AT', '0.5,0.5');
 const [dragDx, dragDy] = pair('DRAG_BY', '200,0');
-const dragSteps = Math.max(1, Math.round(num('DRAG_STEPS', 20)));
+const dragSteps = Math.max(1, Math.round(num('DRAG_STEPS', 10)));
+const dragMargin = num('DRAG_MARGIN', 150);
 const dragCheck = (env.DRAG_CHECK ?? '1') !== '0';
 const dragMinChanged = num('DRAG_MIN_CHANGED', 500);
 const dragIdleFactor = num('DRAG_IDLE_FACTOR', 1.5);
@@ -114,20 +119,48 @@ function analyse(img) {
   return { colours: counts.size, foreground, background: hex, pixels: data.length / 4 };
 }
 
-/** Number of pixels whose colour differs by more than the tolerance in any channel. */
-function changedPixels(a, b) {
+/** Pixels in `region` (canvas pixels, {x0, y0, x1, y1}) that differ by more than the tolerance. */
+function changedPixels(a, b, region) {
   if (a.width !== b.width || a.height !== b.height) {
     fail(`screenshots have different sizes: ${a.width}×${a.height} vs ${b.width}×${b.height}`);
   }
   let changed = 0;
-  for (let i = 0; i < a.data.length; i += 4) {
-    if (Math.abs(a.data[i] - b.data[i]) > tolerance ||
-        Math.abs(a.data[i + 1] - b.data[i + 1]) > tolerance ||
-        Math.abs(a.data[i + 2] - b.data[i + 2]) > tolerance) {
-      changed += 1;
+  for (let y = region.y0; y < region.y1; y += 1) {
+    for (let x = region.x0; x < region.x1; x += 1) {
+      const i = (y * a.width + x) * 4;
+      if (Math.abs(a.data[i] - b.data[i]) > tolerance ||
+          Math.abs(a.data[i + 1] - b.data[i + 1]) > tolerance ||
+          Math.abs(a.data[i + 2] - b.data[i + 2]) > tolerance) {
+        changed += 1;
+      }
     }
   }
   return changed;
+}
+
+/** The compared region: DRAG_REGION (fractions), else the drag path's box ± DRAG_MARGIN px. */
+function compareRegion(box, x0, y0) {
+  const w = Math.round(box.width);
+  const h = Math.round(box.height);
+  const clamp = (v, hi) => Math.max(0, Math.min(hi, Math.round(v)));
+  let r;
+  if (env.DRAG_REGION) {
+    const f = env.DRAG_REGION.split(',').map(Number);
+    if (f.length !== 4 || !f.every(Number.isFinite)) {
+      fail(`DRAG_REGION=${env.DRAG_REGION} must be four fractions "x0,y0,x1,y1"`);
+    }
+    r = { x0: f[0] * w, y0: f[1] * h, x1: f[2] * w, y1: f[3] * h };
+  } else {
+    const sx = x0 - box.x;
+    const sy = y0 - box.y;
+    r = {
+      x0: Math.min(sx, sx + dragDx) - dragMargin, y0: Math.min(sy, sy + dragDy) - dragMargin,
+      x1: Math.max(sx, sx + dragDx) + dragMargin, y1: Math.max(sy, sy + dragDy) + dragMargin,
+    };
+  }
+  r = { x0: clamp(r.x0, w), y0: clamp(r.y0, h), x1: clamp(r.x1, w), y1: clamp(r.y1, h) };
+  if (r.x1 - r.x0 < 1 || r.y1 - r.y0 < 1) fail(`the compared region is empty: ${JSON.stringify(r)}`);
+  return r;
 }
 
 function sleep(ms) {
@@ -272,47 +305,68 @@ async function main() {
          `(#loading_text still shown: ${lastState?.loadingPresent}; last canvas: ${JSON.stringify(stats)})`);
   }
 
-  // Let the first frames settle (fonts, layout), then the idle pair.
+  // Let the first frames settle (fonts, layout).
   await sleep(SETTLE_MS);
   await checkForCrash();
-  const dragDurationMs = dragSteps * STEP_DELAY_MS + SETTLE_MS;
-  const idleStart = await canvasShot(box);
-  await sleep(dragDurationMs);
-  const before = await canvasShot(box);
-  const idleChanged = changedPixels(idleStart.img, before.img);
-  save('browser-loaded.png', before.buffer);
 
-  // 3. The drag.
+  // 3. The drag, against a control: the same mouse path without the button pressed, which takes
+  //    as long and shows what changes without a drag (a running simulation, hover effects).
   const x0 = box.x + box.width * dragFx;
   const y0 = box.y + box.height * dragFy;
-  log(`dragging from (${x0.toFixed(0)}, ${y0.toFixed(0)}) by (${dragDx}, ${dragDy}) in ${dragSteps} steps`);
-  await page.mouse.move(x0, y0);
-  await sleep(100);
-  await page.mouse.down();
+  const path = [];
   for (let i = 1; i <= dragSteps; i += 1) {
-    await page.mouse.move(x0 + (dragDx * i) / dragSteps, y0 + (dragDy * i) / dragSteps);
+    path.push([x0 + (dragDx * i) / dragSteps, y0 + (dragDy * i) / dragSteps]);
+  }
+  const region = compareRegion(box, x0, y0);
+  log(`drag from (${x0.toFixed(0)}, ${y0.toFixed(0)}) by (${dragDx}, ${dragDy}) in ${dragSteps} steps; ` +
+      `compared region x ${region.x0}..${region.x1}, y ${region.y0}..${region.y1} (canvas pixels)`);
+
+  await page.mouse.move(x0, y0);
+  await sleep(SETTLE_MS);
+  const hoverStart = await canvasShot(box);
+  let t = Date.now();
+  for (const [x, y] of path) {
+    await page.mouse.move(x, y);
+    await sleep(STEP_DELAY_MS);
+  }
+  await sleep(SETTLE_MS);
+  const hoverEnd = await canvasShot(box);
+  const hoverMs = Date.now() - t;
+  const idleChanged = changedPixels(hoverStart.img, hoverEnd.img, region);
+
+  await page.mouse.move(x0, y0, { steps: 1 });
+  await sleep(SETTLE_MS);
+  await checkForCrash();
+  const before = await canvasShot(box);
+  save('browser-loaded.png', before.buffer);
+  t = Date.now();
+  await page.mouse.down();
+  for (const [x, y] of path) {
+    await page.mouse.move(x, y);
     await sleep(STEP_DELAY_MS);
   }
   await page.mouse.up();
-  await sleep(SETTLE_MS - 100);
-  await checkForCrash();
+  await sleep(SETTLE_MS);
   const after = await canvasShot(box);
+  const dragMs = Date.now() - t;
   save('browser-after-drag.png', after.buffer);
+  await checkForCrash();
   const stats = analyse(after.img);
   if (stats.colours < minColours || stats.foreground < minForeground) {
     fail(`the canvas went blank after the drag: ${JSON.stringify(stats)}`);
   }
-  const dragChanged = changedPixels(before.img, after.img);
-  const total = before.img.width * before.img.height;
-  log(`pixels changed: idle ${idleChanged}, drag ${dragChanged} (of ${total})`);
+  const dragChanged = changedPixels(before.img, after.img, region);
+  const area = (region.x1 - region.x0) * (region.y1 - region.y0);
+  log(`pixels changed in the region (${area} px): without the button ${idleChanged} ` +
+      `(${(hoverMs / 1000).toFixed(1)} s), with the drag ${dragChanged} (${(dragMs / 1000).toFixed(1)} s)`);
   if (dragCheck) {
     if (dragChanged < dragMinChanged) {
       fail(`the drag changed only ${dragChanged} pixels (need ≥ ${dragMinChanged}); ` +
-           'is the 3D view under DRAG_AT?');
+           'is a draggable view (the 3D view) under DRAG_AT?');
     }
     if (dragIdleFactor > 0 && dragChanged <= dragIdleFactor * idleChanged) {
-      fail(`the drag changed ${dragChanged} pixels, not clearly more than the ${idleChanged} ` +
-           `that changed in the same time without input (factor ${dragIdleFactor})`);
+      fail(`the drag changed ${dragChanged} pixels, not clearly more than the ${idleChanged} that ` +
+           `changed when the mouse moved the same way without the button (factor ${dragIdleFactor})`);
     }
   } else {
     log('DRAG_CHECK=0: the drag difference is reported, not asserted');

@@ -59,6 +59,10 @@ step_native() {
 }
 
 step_web() {
+    # Where the browser test drags: the "Position" 3D view (orbit camera) in the current layout of
+    # src/ui (top of the central panel, left half). The canvas centre is on a time plot that
+    # scrolls by itself while the simulation runs, so a drag there proves nothing.
+    export DRAG_AT="${DRAG_AT:-0.43,0.30}"
     # (no anyhow backtrace of trunk's own on a compile error: the cargo message is what matters)
     RUST_LIB_BACKTRACE=0 trunk build --release
     ls -l dist/*.wasm

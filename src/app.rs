@@ -453,6 +453,7 @@ impl eframe::App for RkhsMracApp {
             });
             if self.tab == Tab::Analysis {
                 analysis_ui(ui, &mut self.analysis);
+                self.plots_rect = Some(ui.min_rect());
                 return;
             }
             let avail = ui.available_size();
@@ -473,7 +474,7 @@ impl eframe::App for RkhsMracApp {
                     &mut self.centers,
                 ));
             });
-            egui::ScrollArea::vertical()
+            let plots = egui::ScrollArea::vertical()
                 .id_salt("plots")
                 .show(ui, |ui| {
                     let plot_h = ((ui.available_height() - 16.0) / 3.0).clamp(90.0, 220.0);
@@ -488,6 +489,8 @@ impl eframe::App for RkhsMracApp {
                         plots::position_plot(&mut cols[0], wb, 2, plot_h / 1.5);
                     });
                 });
+            // The PNG export crops the window screenshot to this rectangle.
+            self.plots_rect = Some(plots.inner_rect);
         });
 
         power_map_window(

@@ -57,27 +57,23 @@ pub fn main(args: Vec<String>) -> i32 {
             println!("rkhs-mrac {}", env!("CARGO_PKG_VERSION"));
             0
         }
-        Some("run") => match RunArgs::parse(&args[1..]) {
-            Ok(a) => match run_command(&a) {
-                Ok(()) => 0,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    1
-                }
-            },
-            Err(e) => usage_error(&e),
-        },
-        Some("sweep") => match SweepArgs::parse(&args[1..]) {
-            Ok(a) => match sweep_command(&a) {
-                Ok(()) => 0,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    1
-                }
-            },
-            Err(e) => usage_error(&e),
-        },
+        Some("run") => execute(RunArgs::parse(&args[1..]), run_command),
+        Some("sweep") => execute(SweepArgs::parse(&args[1..]), sweep_command),
         Some(other) => usage_error(&format!("unknown command `{other}`")),
+    }
+}
+
+/// Exit code of a subcommand: 2 for malformed arguments, 1 for a failed command, 0 otherwise.
+fn execute<A>(parsed: Result<A, String>, command: impl FnOnce(&A) -> Result<(), String>) -> i32 {
+    match parsed {
+        Ok(args) => match command(&args) {
+            Ok(()) => 0,
+            Err(e) => {
+                eprintln!("error: {e}");
+                1
+            }
+        },
+        Err(e) => usage_error(&e),
     }
 }
 

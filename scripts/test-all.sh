@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The whole test suite — the README's test command. Installs nothing: on a fresh machine run
-# `.ci/run`, which installs what is missing and then calls this script.
+# The whole test suite — the README's test command. It first installs what is missing
+# (scripts/install-tools.sh; NO_INSTALL=1 skips that), so it works on a fresh machine.
 #
 #   scripts/test-all.sh            # all steps, in order, stopping at the first failure
 #   scripts/test-all.sh web        # only the named steps (any of the names below)
@@ -112,7 +112,7 @@ preflight() {
         esac
     done
     if ((${#missing[@]} > 0)); then
-        echo "test-all.sh: missing tools — run .ci/run (it installs them) or install:" >&2
+        echo "test-all.sh: missing tools — run scripts/install-tools.sh or install:" >&2
         printf '  - %s\n' "${missing[@]}" >&2
         exit 2
     fi
@@ -124,6 +124,7 @@ fmt_duration() {
 
 steps=("$@")
 ((${#steps[@]} > 0)) || steps=("${ALL_STEPS[@]}")
+[[ "${NO_INSTALL:-0}" == 1 ]] || scripts/install-tools.sh
 preflight "${steps[@]}"
 
 passed=0

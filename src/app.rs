@@ -618,7 +618,15 @@ pub fn start_web() {
         let canvas = document
             .get_element_by_id("the_canvas_id")
             .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok());
-        let Some(canvas) = canvas else { return };
+        let say = |text: &str| {
+            if let Some(loading) = document.get_element_by_id("loading_text") {
+                loading.set_text_content(Some(text));
+            }
+        };
+        let Some(canvas) = canvas else {
+            say("The app failed to start: the page has no <canvas id=\"the_canvas_id\">.");
+            return;
+        };
         let runner = eframe::WebRunner::new();
         let result = runner
             .start(
@@ -627,12 +635,13 @@ pub fn start_web() {
                 Box::new(|cc| Ok(Box::new(RkhsMracApp::new(cc)))),
             )
             .await;
-        if let Some(loading) = document.get_element_by_id("loading_text") {
-            match result {
-                Ok(()) => loading.remove(),
-                Err(e) => loading
-                    .set_inner_html(&format!("<p>The app failed to start:</p><pre>{e:?}</pre>")),
+        match result {
+            Ok(()) => {
+                if let Some(loading) = document.get_element_by_id("loading_text") {
+                    loading.remove();
+                }
             }
+            Err(e) => say(&format!("The app failed to start: {e:?}")),
         }
     });
 }

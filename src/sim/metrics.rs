@@ -89,6 +89,10 @@ pub struct DivergedMetrics {
 /// Metrics of a run: finite (all §13 fields) or diverged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one value per run; on 32-bit targets the variants differ by more than the lint's limit"
+)]
 pub enum Metrics {
     /// All states stayed finite.
     Finite(FiniteMetrics),

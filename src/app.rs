@@ -531,12 +531,14 @@ pub fn focused_rkhs_kind(app: &RkhsMracApp) -> Option<ControllerKind> {
 /// Opens the native window; returns the process exit code.
 ///
 /// Options: `--frame-report SECONDS` prints frame-time statistics after that long and exits;
-/// `--speed X` sets the simulation speed [× real time]; `--fresh` ignores the saved settings.
+/// `--speed X` sets the simulation speed [× real time]; `--fresh` ignores the saved settings;
+/// `--no-vsync` presents without waiting for the display (for frame-time measurements).
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run_native(args: &[String]) -> i32 {
     let mut report_after_s = None;
     let mut speed = None;
     let mut fresh = false;
+    let mut vsync = true;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -559,6 +561,7 @@ pub fn run_native(args: &[String]) -> i32 {
                 }
             },
             "--fresh" => fresh = true,
+            "--no-vsync" => vsync = false,
             other => {
                 eprintln!("error: unknown app option `{other}` (see `rkhs-mrac --help`)");
                 return 2;
@@ -573,6 +576,13 @@ pub fn run_native(args: &[String]) -> i32 {
         persist_window: !fresh,
         ..Default::default()
     };
+    let mut options = options;
+    if !vsync {
+        // Presents as fast as frames are made: measures what the app costs, not the display's
+        // refresh (Xvfb's fake vertical blank paces presentation at 10 Hz).
+        options.wgpu_options.surface.present_mode =
+            eframe::egui_wgpu::wgpu::PresentMode::AutoNoVsync;
+    }
     let result = eframe::run_native(
         "rkhs-mrac",
         options,

@@ -247,7 +247,8 @@ async function main() {
   page.on('console', (msg) => {
     const entry = { type: msg.type(), text: msg.text() };
     consoleMessages.push(entry);
-    if (entry.type === 'error' || entry.type === 'warning' || entry.text.includes('panicked')) {
+    if (entry.type === 'error' || entry.type === 'warning' || entry.text.includes('panicked') ||
+        entry.text.includes('frame stats')) {
       log(`console.${entry.type}: ${entry.text.slice(0, 2000)}`);
     }
   });

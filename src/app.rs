@@ -577,6 +577,12 @@ pub fn run_native(args: &[String]) -> i32 {
         ..Default::default()
     };
     let mut options = options;
+    if fresh {
+        // A throw-away storage: nothing saved is read (window positions and egui memory included)
+        // and the user's real settings are not overwritten.
+        options.persistence_path =
+            Some(std::env::temp_dir().join(format!("rkhs-mrac-fresh-{}", std::process::id())));
+    }
     if !vsync {
         // Presents as fast as frames are made: measures what the app costs, not the display's
         // refresh (Xvfb's fake vertical blank paces presentation at 10 Hz).

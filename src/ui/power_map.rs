@@ -105,10 +105,11 @@ pub fn power_map_window(
     diagnostics: Option<&StaticDiagnostics>,
 ) {
     let mut open = state.open;
-    let right = ctx.content_rect().right();
+    // Over the position view by default, so the velocity view stays free for dragging centres.
+    let left = ctx.content_rect().left();
     egui::Window::new("Power function P_N")
         .open(&mut open)
-        .default_pos([right - 450.0, 90.0])
+        .default_pos([left + 310.0, 60.0])
         .default_size([430.0, 480.0])
         .show(ctx, |ui| power_map_ui(ui, state, wb, diagnostics));
     state.open = open;
@@ -184,6 +185,7 @@ fn power_map_ui(
         })
         .clone();
     Plot::new("power_map")
+        .height(380.0)
         .data_aspect(1.0)
         .x_axis_label(AXIS_NAMES[slice.u])
         .y_axis_label(AXIS_NAMES[slice.w])

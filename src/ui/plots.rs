@@ -8,8 +8,9 @@ use crate::sim::history::HistorySample;
 use crate::workbench::{Run, Workbench};
 use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, Span};
 
-/// Points drawn per curve at most (the history holds up to 4096 samples per run).
-pub const MAX_POINTS_PER_CURVE: usize = 1500;
+/// Points drawn per curve at most — about a plot's width in pixels (the history holds up to 4096
+/// samples per run; tessellating all of them for ~25 curves costs milliseconds a frame in wasm).
+pub const MAX_POINTS_PER_CURVE: usize = 700;
 
 /// Adaptation intervals shaded at most (closer intervals are merged).
 pub const MAX_SPANS: usize = 200;

@@ -7,7 +7,7 @@
 //! (a file natively, `localStorage` in the browser); simulations are rebuilt, never persisted.
 
 use crate::egui;
-use crate::sim::{ControllerKind, StaticDiagnostics, Status};
+use crate::sim::{StaticDiagnostics, Status};
 use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
 use crate::ui::controls::{ControlsContext, controls_ui};
 use crate::ui::export::{ExportState, export_menu_ui, startup_scenario};
@@ -518,14 +518,6 @@ impl eframe::App for RkhsMracApp {
     fn auto_save_interval(&self) -> std::time::Duration {
         std::time::Duration::from_secs(5)
     }
-}
-
-/// The focused controller's kind, if it has centres (for tests and tools).
-pub fn focused_rkhs_kind(app: &RkhsMracApp) -> Option<ControllerKind> {
-    app.workbench
-        .focused()
-        .map(|r| r.kind)
-        .filter(|k| k.is_rkhs())
 }
 
 /// Opens the native window; returns the process exit code.

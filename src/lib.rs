@@ -8,6 +8,8 @@
 
 // Nothing on a user path may panic (STYLE.md §7); tests (`cfg(test)`) are exempt via clippy.toml.
 #![warn(clippy::unwrap_used, clippy::expect_used)]
+// Units are written in brackets as in SPEC.md (`[m/s]`, `[N·m]`), which rustdoc reads as links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod presets;
 pub mod share;

@@ -82,6 +82,13 @@ fn usage_error(message: &str) -> i32 {
     2
 }
 
+/// The value after option `name`, or an error naming the option.
+fn option_value(it: &mut std::slice::Iter<'_, String>, name: &str) -> Result<String, String> {
+    it.next()
+        .cloned()
+        .ok_or_else(|| format!("{name} needs a value"))
+}
+
 /// Arguments of `run`.
 #[derive(Debug, Default, PartialEq)]
 struct RunArgs {
@@ -99,11 +106,7 @@ impl RunArgs {
         };
         let mut it = args.iter();
         while let Some(arg) = it.next() {
-            let mut value = |name: &str| {
-                it.next()
-                    .cloned()
-                    .ok_or_else(|| format!("{name} needs a value"))
-            };
+            let mut value = |name: &str| option_value(&mut it, name);
             match arg.as_str() {
                 "--out" | "-o" => a.out = Some(value("--out")?),
                 "--series" => a.series = Some(value("--series")?),
@@ -137,11 +140,7 @@ impl SweepArgs {
         let mut a = Self::default();
         let mut it = args.iter();
         while let Some(arg) = it.next() {
-            let mut value = |name: &str| {
-                it.next()
-                    .cloned()
-                    .ok_or_else(|| format!("{name} needs a value"))
-            };
+            let mut value = |name: &str| option_value(&mut it, name);
             match arg.as_str() {
                 "--out" | "-o" => a.out = Some(value("--out")?),
                 "--jobs" | "-j" => {

@@ -9,7 +9,6 @@
 use crate::presets::Preset;
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::scenario::{ControllerKind, DisturbanceKind, Scenario};
-use crate::sim::simulation::ChangeError;
 use crate::sim::{Simulation, Status};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -262,38 +261,31 @@ impl Workbench {
     /// Applies a new edited scenario to every run: live where possible, restarting the runs whose
     /// state layout changes. Refused as a whole (nothing changes) if any run rejects it.
     fn change_scenario(&mut self, scenario: Scenario) {
-        // Validate for every compared controller before touching any run, so a refused change
-        // leaves all of them as they were.
-        for &kind in &self.settings.compare {
+        // Build every run's model before touching any run, so a refused change leaves all of
+        // them as they were, and no model is built twice.
+        let mut built = Vec::with_capacity(self.runs.len());
+        for run in &self.runs {
             let mut s = scenario.clone();
-            s.controller.kind = kind;
-            if let Err(e) = s.validate().and_then(|()| ClosedLoop::new(&s).map(|_| ())) {
-                self.warn(format!("change refused: {e}"));
-                return;
-            }
-        }
-        let old = std::mem::replace(&mut self.settings.scenario, scenario);
-        let mut restarted = Vec::new();
-        for i in 0..self.runs.len() {
-            let kind = self.runs[i].kind;
-            let s = self.scenario_for(kind);
-            match self.runs[i].sim.apply(s.clone()) {
-                Ok(()) => {}
-                Err(ChangeError::NeedsRestart(why)) => match Simulation::new(s) {
-                    Ok(sim) => {
-                        self.runs[i].sim = sim;
-                        restarted.push(format!("{} ({why})", kind.as_str()));
-                    }
-                    Err(e) => {
-                        self.settings.scenario = old;
-                        self.warn(format!("change refused: {e}"));
-                        return;
-                    }
-                },
-                Err(ChangeError::Invalid(e)) => {
-                    self.settings.scenario = old;
+            s.controller.kind = run.kind;
+            match s.validate().and_then(|()| ClosedLoop::new(&s)) {
+                Ok(model) => built.push((s, model)),
+                Err(e) => {
                     self.warn(format!("change refused: {e}"));
                     return;
+                }
+            }
+        }
+        self.settings.scenario = scenario;
+        let mut restarted = Vec::new();
+        for (run, (s, model)) in self.runs.iter_mut().zip(built) {
+            match run.sim.restart_reason(&s, &model) {
+                None => {
+                    // Cannot fail: the layout and time grid were just checked.
+                    let _ = run.sim.apply_model(s, model);
+                }
+                Some(why) => {
+                    run.sim = Simulation::from_model(s, model);
+                    restarted.push(format!("{} ({why})", run.kind.as_str()));
                 }
             }
         }

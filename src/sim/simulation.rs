@@ -101,8 +101,14 @@ impl Simulation {
     pub fn new(scenario: Scenario) -> Result<Self, ScenarioError> {
         scenario.validate()?;
         let model = ClosedLoop::new(&scenario)?;
+        Ok(Self::from_model(scenario, model))
+    }
+
+    /// Starts a validated scenario from the zero state with its model already built (the model
+    /// must come from `ClosedLoop::new(&scenario)`).
+    pub fn from_model(scenario: Scenario, model: ClosedLoop) -> Self {
         let state = vec![0.0; model.state_len()];
-        Ok(Self::start(scenario, model, 0, state))
+        Self::start(scenario, model, 0, state)
     }
 
     /// Starts from `state` at step `step_index` (`t = step_index · dt`), e.g. to replay a
@@ -366,18 +372,33 @@ impl Simulation {
     /// including every centre's weights — is kept. Otherwise nothing changes.
     pub fn apply(&mut self, scenario: Scenario) -> Result<(), ChangeError> {
         scenario.validate()?;
-        if scenario.dt_s != self.scenario.dt_s || scenario.n_steps() != self.n_steps {
-            return Err(ChangeError::NeedsRestart(
-                "the time step or the horizon changed".to_owned(),
-            ));
-        }
         let model = ClosedLoop::new(&scenario)?;
-        if model.state_len() != self.state.len() {
-            return Err(ChangeError::NeedsRestart(format!(
+        self.apply_model(scenario, model)
+    }
+
+    /// Why a validated `scenario` and its `model` cannot replace the current ones without a
+    /// restart (another time grid or state layout), or `None` if they can.
+    pub fn restart_reason(&self, scenario: &Scenario, model: &ClosedLoop) -> Option<String> {
+        if scenario.dt_s != self.scenario.dt_s || scenario.n_steps() != self.n_steps {
+            return Some("the time step or the horizon changed".to_owned());
+        }
+        (model.state_len() != self.state.len()).then(|| {
+            format!(
                 "the number of centres changes from {} to {}",
                 self.model.n_centers(),
                 model.n_centers()
-            )));
+            )
+        })
+    }
+
+    /// [`Simulation::apply`] with the model already built from the (validated) scenario.
+    pub fn apply_model(
+        &mut self,
+        scenario: Scenario,
+        model: ClosedLoop,
+    ) -> Result<(), ChangeError> {
+        if let Some(why) = self.restart_reason(&scenario, &model) {
+            return Err(ChangeError::NeedsRestart(why));
         }
         self.workspace = model.workspace();
         self.model = model;

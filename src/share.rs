@@ -12,6 +12,7 @@
 //!
 //! Pure: no UI, web or clock dependency.
 
+use crate::sim::scenario::merge_json;
 use crate::sim::{Scenario, ScenarioError};
 use serde_json::{Map, Value};
 use std::fmt;
@@ -88,7 +89,7 @@ pub fn decode_fragment(fragment: &str) -> Result<Scenario, ShareError> {
     }
     let mut merged =
         serde_json::to_value(Scenario::default()).map_err(|e| ShareError::Encode(e.to_string()))?;
-    merge(&mut merged, delta);
+    merge_json(&mut merged, delta);
     let json = serde_json::to_string(&merged).map_err(|e| ShareError::Json(e.to_string()))?;
     Scenario::from_json(&json).map_err(ShareError::Scenario)
 }
@@ -114,24 +115,6 @@ fn diff(value: &Value, default: &Value) -> Option<Value> {
             (!changed.is_empty()).then_some(Value::Object(changed))
         }
         _ => (value != default).then(|| value.clone()),
-    }
-}
-
-/// Writes `delta` over `base`: objects merge key by key, anything else replaces.
-fn merge(base: &mut Value, delta: Value) {
-    match (base, delta) {
-        (Value::Object(b), Value::Object(d)) => {
-            for (k, v) in d {
-                match b.get_mut(&k) {
-                    Some(slot) => merge(slot, v),
-                    None => {
-                        // Unknown keys pass through so `from_json` names them.
-                        b.insert(k, v);
-                    }
-                }
-            }
-        }
-        (slot, d) => *slot = d,
     }
 }
 

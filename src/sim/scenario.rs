@@ -764,6 +764,26 @@ impl Scenario {
     }
 }
 
+/// Writes a partial scenario document `delta` over `base`: objects merge field by field
+/// (recursively), anything else replaces. A field `base` lacks is kept, so that re-parsing with
+/// [`Scenario::from_json`] reports it by path instead of dropping it silently.
+pub fn merge_json(base: &mut serde_json::Value, delta: serde_json::Value) {
+    use serde_json::Value;
+    match (base, delta) {
+        (Value::Object(b), Value::Object(d)) => {
+            for (k, v) in d {
+                match b.get_mut(&k) {
+                    Some(slot) => merge_json(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (slot, d) => *slot = d,
+    }
+}
+
 /// serde_json appends " at line L column C"; the field path says more, so keep the location short.
 fn strip_location(message: &str) -> String {
     match message.rfind(" at line ") {

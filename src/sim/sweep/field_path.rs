@@ -7,6 +7,7 @@
 //! scenario) by [`FieldPath::set`]. An object value is merged into the block it names: fields it
 //! does not mention keep the document's values.
 
+use crate::sim::scenario::merge_json;
 use serde_json::Value;
 use std::fmt;
 
@@ -150,7 +151,7 @@ impl FieldPath {
                 }
             };
         }
-        merge(node, value);
+        merge_json(node, value);
         Ok(())
     }
 
@@ -168,24 +169,6 @@ impl FieldPath {
             }
         }
         if out.is_empty() { ".".to_owned() } else { out }
-    }
-}
-
-/// Merges `value` into `node`: objects field by field (recursively), anything else by replacement.
-fn merge(node: &mut Value, value: Value) {
-    match (node, value) {
-        (Value::Object(target), Value::Object(source)) => {
-            for (key, v) in source {
-                match target.get_mut(&key) {
-                    Some(slot) => merge(slot, v),
-                    // An unknown field is kept so that re-parsing the scenario reports it by path.
-                    None => {
-                        target.insert(key, v);
-                    }
-                }
-            }
-        }
-        (node, value) => *node = value,
     }
 }
 

@@ -42,6 +42,13 @@ fn default_scenarios_fly_the_whole_horizon() {
     }
 }
 
+/// A fresh directory for one test's files (per process and tag, so parallel tests do not clash).
+fn scratch_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("rkhs-mrac-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
 fn cli() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rkhs-mrac"))
 }
@@ -68,8 +75,7 @@ fn cli_run_prints_the_result_json() {
 
 #[test]
 fn cli_run_without_a_file_runs_the_builtin_default() {
-    let dir = std::env::temp_dir().join(format!("rkhs-mrac-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dir = scratch_dir("cli");
     let result = dir.join("result.json");
     let series = dir.join("series.csv");
     let out = cli()
@@ -107,8 +113,7 @@ fn cli_run_without_a_file_runs_the_builtin_default() {
 
 #[test]
 fn cli_rejects_an_invalid_scenario_with_the_field_path() {
-    let dir = std::env::temp_dir().join(format!("rkhs-mrac-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dir = scratch_dir("bad");
     let bad = dir.join("bad.json");
     std::fs::write(&bad, r#"{"rkhs": {"length_scale": -1}}"#).expect("write");
     let out = cli().arg("run").arg(&bad).output().expect("runs");
@@ -125,8 +130,7 @@ fn cli_rejects_an_invalid_scenario_with_the_field_path() {
 
 #[test]
 fn cli_reports_a_divergent_run_as_a_result() {
-    let dir = std::env::temp_dir().join(format!("rkhs-mrac-div-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dir = scratch_dir("div");
     let file = dir.join("diverge.json");
     std::fs::write(
         &file,

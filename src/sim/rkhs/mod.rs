@@ -161,17 +161,4 @@ impl RkhsTerm {
         }
         (1.0 - quad).max(0.0)
     }
-
-    /// Returns a copy with centre `index` moved to `position`, with `K` and `K⁻¹` rebuilt.
-    pub fn with_center_moved(
-        &self,
-        index: usize,
-        position: Vector3<f64>,
-    ) -> Result<Self, GramError> {
-        let mut centers = self.centers.clone();
-        if let Some(c) = centers.get_mut(index) {
-            *c = position;
-        }
-        Self::new(centers, self.length_scale)
-    }
 }

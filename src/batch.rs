@@ -1,5 +1,6 @@
-//! Native batch runner for sweeps (SPEC §15): the points of a [`SweepSpec`] run in parallel on a
-//! rayon thread pool, and the results are written to an output directory.
+//! Native batch runner for sweeps (SPEC §15): sweep files are read from disk
+//! ([`load_sweep_file`]), the points of a [`SweepSpec`] run in parallel on a rayon thread pool,
+//! and the results are written to an output directory.
 //!
 //! Every point runs through [`crate::sim::run`] on its own scenario, so a point's metrics do not
 //! depend on the number of threads — only `wall_time_s` and `normalized_run_time` do (and they
@@ -95,6 +96,18 @@ pub struct SweepOutput {
 /// The number of threads the machine offers (1 if unknown).
 pub fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Reads a sweep file and its base scenario, resolving a `base` path relative to the sweep file.
+/// Errors name the field (`axes[0].path: unknown scenario field …`); the caller adds the file.
+pub fn load_sweep_file(path: &Path) -> Result<SweepSpec, ScenarioError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ScenarioError::new(".", format!("cannot read {}: {e}", path.display())))?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    SweepSpec::from_json_with(&text, |base| {
+        let file = dir.join(base);
+        std::fs::read_to_string(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))
+    })
 }
 
 /// Runs every point of `spec` on `jobs` threads (0 counts as 1); `on_point` is called from the

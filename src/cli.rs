@@ -1,8 +1,10 @@
 //! Command line: `rkhs-mrac run SCENARIO.json [--out RESULT.json] [--series SERIES.csv]` and
 //! `rkhs-mrac sweep SWEEP.json [--out DIR] [--jobs N]` (SPEC §15).
 
-use crate::batch::{StderrProgress, default_jobs, run_sweep_to_dir, summary_table};
-use crate::sim::{Scenario, run, series, sweep};
+use crate::batch::{
+    StderrProgress, default_jobs, load_sweep_file, run_sweep_to_dir, summary_table,
+};
+use crate::sim::{Scenario, run, series};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -164,7 +166,7 @@ impl SweepArgs {
 }
 
 fn sweep_command(a: &SweepArgs) -> Result<(), String> {
-    let spec = sweep::load_file(Path::new(&a.sweep)).map_err(|e| format!("{}: {e}", a.sweep))?;
+    let spec = load_sweep_file(Path::new(&a.sweep)).map_err(|e| format!("{}: {e}", a.sweep))?;
     let out_dir = a.out.as_ref().map_or_else(
         || Path::new("sweep-results").join(spec.name()),
         PathBuf::from,

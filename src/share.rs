@@ -4,7 +4,7 @@
 //! encoding (RFC 4648 §5, no padding) of a JSON object holding only the fields that differ from
 //! [`Scenario::default`], nested as in the scenario file (`{"rkhs":{"length_scale":0.5}}`). The
 //! default scenario is therefore `#s1=e30` (`{}`). Decoding merges the object onto the defaults and
-//! validates the result with [`Scenario::from_json`], so a tampered link fails with the usual
+//! validates the result with [`Scenario::from_value`], so a tampered link fails with the usual
 //! field-path message (`rkhs.length_scale: must be > 0, got -1`) instead of loading anything.
 //!
 //! Floats survive exactly: serde_json writes the shortest decimal that reads back to the same
@@ -12,7 +12,7 @@
 //!
 //! Pure: no UI, web or clock dependency.
 
-use crate::sim::scenario::merge_json;
+use crate::sim::json;
 use crate::sim::{Scenario, ScenarioError};
 use serde_json::{Map, Value};
 use std::fmt;
@@ -89,9 +89,8 @@ pub fn decode_fragment(fragment: &str) -> Result<Scenario, ShareError> {
     }
     let mut merged =
         serde_json::to_value(Scenario::default()).map_err(|e| ShareError::Encode(e.to_string()))?;
-    merge_json(&mut merged, delta);
-    let json = serde_json::to_string(&merged).map_err(|e| ShareError::Json(e.to_string()))?;
-    Scenario::from_json(&json).map_err(ShareError::Scenario)
+    json::merge(&mut merged, delta);
+    Scenario::from_value(merged).map_err(ShareError::Scenario)
 }
 
 /// `base_url` (any fragment dropped) with the fragment of `scenario` appended.

@@ -15,10 +15,10 @@
     reason = "a test fails by panicking, with the message"
 )]
 
-use rkhs_mrac::batch::{PointDone, run_sweep, run_sweep_to_dir};
+use rkhs_mrac::batch::{PointDone, load_sweep_file, run_sweep, run_sweep_to_dir};
 use rkhs_mrac::sim::sweep::{
-    self, IncrementalSweep, METRIC_COLUMNS, STATIC_COLUMNS, SweepBase, SweepPoint, SweepSpec,
-    SweepState, summary_header,
+    IncrementalSweep, METRIC_COLUMNS, STATIC_COLUMNS, SweepBase, SweepPoint, SweepSpec, SweepState,
+    summary_header,
 };
 use rkhs_mrac::sim::{ControllerKind, Metrics, RunResult, Scenario, run};
 use serde_json::{Value, json};
@@ -36,7 +36,7 @@ fn read(relative: &str) -> String {
 }
 
 fn load(relative: &str) -> SweepSpec {
-    sweep::load_file(&root().join(relative)).unwrap_or_else(|e| panic!("{relative}: {e}"))
+    load_sweep_file(&root().join(relative)).unwrap_or_else(|e| panic!("{relative}: {e}"))
 }
 
 fn points(spec: &SweepSpec) -> Vec<SweepPoint> {
@@ -360,7 +360,7 @@ fn malformed_sweeps_name_the_field() {
     let no_loader =
         SweepSpec::from_json(&read("sweeps/smoke.json")).expect_err("a file base needs a loader");
     assert_eq!(no_loader.path, "base", "{no_loader}");
-    let missing = sweep::load_file(&root().join("sweeps/no_such_sweep.json")).expect_err("no file");
+    let missing = load_sweep_file(&root().join("sweeps/no_such_sweep.json")).expect_err("no file");
     assert!(missing.message.starts_with("cannot read"), "{missing}");
 }
 

@@ -338,7 +338,7 @@ impl ClosedLoop {
         let zeta = v3(x, ZETA);
         let user = self.trajectory.at(t);
         let (f_n, f_dist, tau_dist) = self.disturbance.at(t);
-        let adapts = self.controller.adapts();
+        let adapts = self.controller.is_adaptive();
 
         // 2. Command, reference acceleration, tracking error, drag regressor Φ(v) = −‖v‖ v.
         let outer = &self.outer;

@@ -9,6 +9,7 @@ pub mod disturbance;
 pub mod history;
 pub mod inner_loop;
 pub mod integrator;
+pub mod json;
 pub mod kinematics;
 pub mod lyapunov;
 pub mod metrics;

@@ -7,7 +7,7 @@
 //! scenario) by [`FieldPath::set`]. An object value is merged into the block it names: fields it
 //! does not mention keep the document's values.
 
-use crate::sim::scenario::merge_json;
+use crate::sim::json;
 use serde_json::Value;
 use std::fmt;
 
@@ -151,7 +151,7 @@ impl FieldPath {
                 }
             };
         }
-        merge_json(node, value);
+        json::merge(node, value);
         Ok(())
     }
 

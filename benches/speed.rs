@@ -51,7 +51,7 @@ fn mean_active(scenario: &Scenario) -> f64 {
     let mut count = 0usize;
     while sim.status().is_running() {
         sim.advance(50);
-        if let Some(term) = sim.model().rkhs.as_ref() {
+        if let Some(term) = sim.model().rkhs() {
             let v = nalgebra::Vector3::new(sim.state()[3], sim.state()[4], sim.state()[5]);
             total += term.kernel_vector(&v).iter().filter(|&&k| k > 0.0).count();
             count += 1;

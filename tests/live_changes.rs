@@ -20,7 +20,7 @@ fn dead_zone_changes_live() {
     s.set_dead_zone(0.02).expect("valid width");
     assert_eq!(s.state(), &state_before[..], "the state is kept");
     assert_eq!(s.scenario().outer_loop.dead_zone, 0.02);
-    assert_eq!(s.model().outer.dead_zone, 0.02);
+    assert_eq!(s.model().outer().dead_zone, 0.02);
     let theta_n_before: f64 = s.history().samples().last().expect("samples").gains.theta_n;
     s.advance_to(10.0);
     // With d = 0.02 < ‖e‖ ≈ 0.07 adaptation runs and the kernel weights move (until the learned
@@ -41,21 +41,29 @@ fn dead_zone_changes_live() {
 fn disturbance_switches_live() {
     let mut s = sim("sine__mrac.json");
     s.advance_to(2.0);
-    assert!(s.signals().f_n > 0.0);
+    assert!(s.signals().disturbance_n > 0.0);
     s.set_disturbance(DisturbanceKind::None).expect("valid");
     assert_eq!(
-        s.signals().f_n,
+        s.signals().disturbance_n,
         0.0,
         "the current signals reflect the change"
     );
     s.advance(10);
-    assert_eq!(s.signals().f_n, 0.0);
+    assert_eq!(s.signals().disturbance_n, 0.0);
     assert_eq!(s.scenario().disturbance.kind, DisturbanceKind::None);
     // Square wave: 0 on [0, π/2), A on [π/2, π), 0 on [π, 3π/2), …
     s.set_disturbance(DisturbanceKind::Square).expect("valid");
-    assert_eq!(s.signals().f_n, 0.6, "t ≈ 2.01 s lies in [π/2, π)");
+    assert_eq!(
+        s.signals().disturbance_n,
+        0.6,
+        "t ≈ 2.01 s lies in [π/2, π)"
+    );
     s.advance_to(3.3);
-    assert_eq!(s.signals().f_n, 0.0, "t = 3.3 s lies in [π, 3π/2)");
+    assert_eq!(
+        s.signals().disturbance_n,
+        0.0,
+        "t = 3.3 s lies in [π, 3π/2)"
+    );
 }
 
 #[test]
@@ -70,13 +78,13 @@ fn moving_a_centre_rebuilds_the_gram_matrix_and_keeps_the_weights() {
         weights.iter().any(|w| w.iter().any(|&x| x != 0.0)),
         "weights learned"
     );
-    let k_before = s.model().rkhs.as_ref().expect("RKHS").gram().matrix.clone();
+    let k_before = s.model().rkhs().expect("RKHS").gram().matrix.clone();
     let target = Vector3::new(0.1, 0.05, 0.0);
     s.move_center(13, target).expect("free spot");
     assert_eq!(s.centers()[13], target);
     assert_eq!(s.scenario().controller.kind, ControllerKind::RkhsCustom);
     assert_eq!(s.scenario().rkhs.custom.centers.len(), 27);
-    let term = s.model().rkhs.as_ref().expect("RKHS");
+    let term = s.model().rkhs().expect("RKHS");
     let k_after = &term.gram().matrix;
     assert!(
         k_after[(13, 14)] != k_before[(13, 14)],
@@ -138,7 +146,7 @@ fn changing_the_number_of_centres_needs_a_restart() {
     let mut wider = s.scenario().clone();
     wider.rkhs.length_scale = 1.0;
     s.apply(wider).expect("live change");
-    assert_eq!(s.model().rkhs.as_ref().expect("RKHS").length_scale(), 1.0);
+    assert_eq!(s.model().rkhs().expect("RKHS").length_scale(), 1.0);
 }
 
 #[test]

@@ -110,7 +110,7 @@ fn state_inside_dead_zones(model: &ClosedLoop, t: f64) -> Vec<f64> {
     for (i, xi) in x.iter_mut().enumerate().skip(layout::ADAPTIVE) {
         *xi = 0.01 * ((i as f64) * 0.37).sin();
     }
-    let user = model.trajectory.at(t);
+    let user = model.trajectory().at(t);
     for k in 0..3 {
         x[layout::R + k] = user.position_m[k] + 0.01;
         x[layout::R_REF + k] = user.position_m[k];
@@ -131,7 +131,7 @@ fn inside_the_dead_zones_every_adaptive_derivative_is_exactly_zero() {
         let mut dx = vec![f64::NAN; x.len()];
         let sig = model.derivative(t, &x, &mut dx, &mut model.workspace());
         assert!(sig.e_norm < s.outer_loop.dead_zone && sig.e_rot_norm < s.inner_loop.dead_zone);
-        assert!(!sig.adapt && !sig.adapt_rot, "{name}");
+        assert!(!sig.outer_adapting && !sig.inner_adapting, "{name}");
         for (i, d) in dx.iter().enumerate().skip(layout::ADAPTIVE) {
             assert!(
                 *d == 0.0,
@@ -156,7 +156,7 @@ fn opening_the_dead_zone_turns_adaptation_on() {
     x[layout::R] += 0.5; // ‖e‖ ≈ 0.5 ≥ d = 0.2
     let mut dx = vec![0.0; x.len()];
     let sig = model.derivative(1.0, &x, &mut dx, &mut model.workspace());
-    assert!(sig.adapt);
+    assert!(sig.outer_adapting);
     assert!(dx[layout::KX].iter().any(|&d| d != 0.0));
     assert!(dx[layout::THETA_N..].iter().any(|&d| d != 0.0));
 }

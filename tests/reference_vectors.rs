@@ -81,7 +81,7 @@ fn check_gram(file: &str, scenario_name: &str) {
     let r = reference(file);
     let s = scenario(scenario_name);
     let model = ClosedLoop::new(&s).expect("model");
-    let term = model.rkhs.as_ref().expect("RKHS controller");
+    let term = model.rkhs().expect("RKHS controller");
     assert_close(
         "length scale",
         term.length_scale(),
@@ -125,38 +125,38 @@ fn gram_torus_default() {
 fn lyapunov_solutions() {
     let r = reference("lyapunov.json");
     let model = ClosedLoop::new(&Scenario::default()).expect("model");
-    let a = reference_matrix(model.outer.kp, model.outer.kd);
+    let a = reference_matrix(model.outer().kp, model.outer().kd);
     for (i, row) in mat_of(&r["A_ref_tran"]).iter().enumerate() {
         let got: Vec<f64> = a.row(i).iter().copied().collect();
         assert_all_close(&format!("A_ref row {i}"), &got, row, TOL);
     }
     for (i, row) in mat_of(&r["Q_tran"]).iter().enumerate() {
-        let got: Vec<f64> = model.outer.q.row(i).iter().copied().collect();
+        let got: Vec<f64> = model.outer().q.row(i).iter().copied().collect();
         assert_all_close(&format!("Q row {i}"), &got, row, TOL);
     }
     for (i, row) in mat_of(&r["P_tran"]).iter().enumerate() {
-        let got: Vec<f64> = model.outer.p.row(i).iter().copied().collect();
+        let got: Vec<f64> = model.outer().p.row(i).iter().copied().collect();
         assert_all_close(&format!("P row {i}"), &got, row, TOL);
     }
-    let pb = model.outer.pb();
+    let pb = model.outer().pb();
     for (i, row) in mat_of(&r["PB_tran"]).iter().enumerate() {
         let got: Vec<f64> = pb.row(i).iter().copied().collect();
         assert_all_close(&format!("PB row {i}"), &got, row, TOL);
     }
     assert_close(
         "‖PB‖₂",
-        model.outer.norm_pb(),
+        model.outer().norm_pb(),
         num(&r["norm2_PB_tran"]),
         TOL,
     );
     assert_close(
         "λ_min(Q)",
-        model.outer.lambda_min_q(),
+        model.outer().lambda_min_q(),
         num(&r["lambda_min_Q_tran"]),
         TOL,
     );
     for (i, row) in mat_of(&r["P_rot"]).iter().enumerate() {
-        let got: Vec<f64> = model.inner.p_rot.row(i).iter().copied().collect();
+        let got: Vec<f64> = model.inner().p_rot.row(i).iter().copied().collect();
         assert_all_close(&format!("P_rot row {i}"), &got, row, TOL);
     }
 }
@@ -262,7 +262,7 @@ fn rkhs_diagnostics_and_probes() {
                 _ => assert_close(&what, num(g), num(w), TOL),
             }
         }
-        let term: &RkhsTerm = sim.model().rkhs.as_ref().expect("RKHS");
+        let term: &RkhsTerm = sim.model().rkhs().expect("RKHS");
         let probes = mat_of(&block["probe_velocities"]);
         let mut active = Vec::new();
         for (p, probe) in probes.iter().enumerate() {
@@ -334,14 +334,18 @@ fn check_intermediates(
     ] {
         assert_close(&format!("{what} {name}"), got, num(&want[name]), TOL);
     }
-    assert_eq!(Some(s.adapt), want["adapt"].as_bool(), "{what} adapt");
     assert_eq!(
-        Some(s.adapt_rot),
+        Some(s.outer_adapting),
+        want["adapt"].as_bool(),
+        "{what} adapt"
+    );
+    assert_eq!(
+        Some(s.inner_adapting),
         want["adapt_rot"].as_bool(),
         "{what} adapt_rot"
     );
     if let Some(k_want) = want.get("k") {
-        let term = model.rkhs.as_ref().expect("RKHS");
+        let term = model.rkhs().expect("RKHS");
         assert_all_close(
             &format!("{what} k(v)"),
             term.kernel_vector(v).as_slice(),
@@ -392,7 +396,7 @@ fn check_derivative(file: &str) {
             "{file}: state length"
         );
     }
-    let cond = model.rkhs.as_ref().map_or(1.0, |term| {
+    let cond = model.rkhs().map_or(1.0, |term| {
         let (lo, hi) = symmetric_spectrum(&term.gram().matrix);
         hi / lo
     });
@@ -475,7 +479,7 @@ fn check_rk4(file: &str) {
     let times = vec_of(&r["t"]);
     let start = num(&r["step_index_start"]) as u64;
     let mut sim = Simulation::with_state(scenario, start, states[0].clone()).expect("simulation");
-    let cond = sim.model().rkhs.as_ref().map_or(1.0, |term| {
+    let cond = sim.model().rkhs().map_or(1.0, |term| {
         let (lo, hi) = symmetric_spectrum(&term.gram().matrix);
         hi / lo
     });
@@ -522,7 +526,7 @@ fn rk4_steps_from_test_state_sine_rkhs_cube() {
 fn gram_matrix_is_exactly_what_the_kernel_gives() {
     // Guard against a Gram built from a different kernel than k(v): K[i][j] = k(ξ_j)[i].
     let model = ClosedLoop::new(&scenario("sine__rkhs_torus.json")).expect("model");
-    let term = model.rkhs.as_ref().expect("RKHS");
+    let term = model.rkhs().expect("RKHS");
     let k: &DMatrix<f64> = &term.gram().matrix;
     for (j, c) in term.centers().iter().enumerate() {
         let col = term.kernel_vector(c);

@@ -89,7 +89,7 @@ fn dead_zone_slider_changes_the_width_in_every_run() {
     assert!((wb.settings().scenario.outer_loop.dead_zone - 0.1).abs() < 1e-9);
     for run in wb.runs() {
         assert!(
-            (run.sim.model().outer.dead_zone - 0.1).abs() < 1e-9,
+            (run.sim.model().outer().dead_zone - 0.1).abs() < 1e-9,
             "{:?}",
             run.kind
         );
@@ -129,7 +129,7 @@ fn thesis_preset_sets_the_table_dead_zone_and_restarts() {
     assert!(
         wb.runs()
             .iter()
-            .all(|r| r.sim.model().outer.dead_zone == 0.2)
+            .all(|r| r.sim.model().outer().dead_zone == 0.2)
     );
     assert!(wb.time_s() < 0.1, "restarted, t = {}", wb.time_s());
 }
@@ -146,8 +146,7 @@ fn dragging_a_centre_moves_it_and_rebuilds_the_gram_matrix() {
         .expect("focus")
         .sim
         .model()
-        .rkhs
-        .as_ref()
+        .rkhs()
         .expect("rkhs")
         .gram()
         .matrix
@@ -180,7 +179,7 @@ fn dragging_a_centre_moves_it_and_rebuilds_the_gram_matrix() {
     for i in (0..before.len()).filter(|&i| i != index) {
         assert_eq!(after[i], before[i], "centre {i} stays");
     }
-    let k_after = &run.sim.model().rkhs.as_ref().expect("rkhs").gram().matrix;
+    let k_after = &run.sim.model().rkhs().expect("rkhs").gram().matrix;
     assert!(
         k_after[(index, 25)] != k_before[(index, 25)],
         "Gram row of the moved centre rebuilt"
@@ -249,7 +248,7 @@ fn edited_settings_survive_a_restart() {
     assert!(
         wb.runs()
             .iter()
-            .all(|r| (r.sim.model().outer.dead_zone - 0.05).abs() < 1e-9)
+            .all(|r| (r.sim.model().outer().dead_zone - 0.05).abs() < 1e-9)
     );
     assert_eq!(h2.state().cameras(), h.state().cameras());
 }

@@ -93,8 +93,8 @@ impl History {
 
     /// Offers step `k`; it is kept if it falls on the stride.
     pub fn offer(&mut self, k: u64, x: &[f64], s: &Signals) {
-        self.pending_adapt |= s.adapt;
-        self.pending_adapt_rot |= s.adapt_rot;
+        self.pending_adapt |= s.outer_adapting;
+        self.pending_adapt_rot |= s.inner_adapting;
         if !k.is_multiple_of(self.stride) {
             return;
         }
@@ -112,7 +112,7 @@ impl History {
             user_velocity_mps: s.v_user,
             euler_rad: v3(layout::ETA),
             thrust_n: s.u1,
-            disturbance_n: s.f_n,
+            disturbance_n: s.disturbance_n,
             gains: GainNorms::of_state(x),
             adapt: self.pending_adapt,
             adapt_rot: self.pending_adapt_rot,

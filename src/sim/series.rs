@@ -78,9 +78,9 @@ pub fn write_row(out: &mut String, x: &[f64], s: &Signals) {
     values.push(s.u1);
     values.extend(s.mu.iter());
     values.extend(s.tau.iter());
-    values.push(s.f_n);
-    values.push(f64::from(u8::from(s.adapt)));
-    values.push(f64::from(u8::from(s.adapt_rot)));
+    values.push(s.disturbance_n);
+    values.push(f64::from(u8::from(s.outer_adapting)));
+    values.push(f64::from(u8::from(s.inner_adapting)));
     values.extend([
         g.kx,
         g.kr,

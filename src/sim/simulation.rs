@@ -178,13 +178,13 @@ impl Simulation {
         self.signals = rk4.prime(
             t,
             state,
-            |t, x, dx| model.derivative_sparse(t, x, dx, workspace),
+            |t, x, dx| model.derivative_nonzero_blocks(t, x, dx, workspace),
             ClosedLoop::zero_blocks,
         );
     }
 
     fn record_sample(&mut self) {
-        let (d, d_rot) = (self.model.outer.dead_zone, self.model.inner.dead_zone);
+        let (d, d_rot) = (self.model.outer().dead_zone, self.model.inner().dead_zone);
         self.metrics
             .record(self.step, &self.state, &self.signals, d, d_rot);
         self.history.offer(self.step, &self.state, &self.signals);
@@ -208,7 +208,7 @@ impl Simulation {
             t,
             dt,
             state,
-            |t, x, dx| model.derivative_sparse(t, x, dx, workspace),
+            |t, x, dx| model.derivative_nonzero_blocks(t, x, dx, workspace),
             ClosedLoop::zero_blocks,
         );
         self.step += 1;
@@ -252,8 +252,16 @@ impl Simulation {
             self.state[bad],
             self.signals.e_norm,
             self.signals.e_rot_norm,
-            if self.signals.adapt { "on" } else { "off" },
-            if self.signals.adapt_rot { "on" } else { "off" },
+            if self.signals.outer_adapting {
+                "on"
+            } else {
+                "off"
+            },
+            if self.signals.inner_adapting {
+                "on"
+            } else {
+                "off"
+            },
         )
     }
 
@@ -333,7 +341,7 @@ impl Simulation {
 
     /// Kernel centres `ξ_i` [m/s] (empty for baseline and MRAC).
     pub fn centers(&self) -> &[Vector3<f64>] {
-        self.model.rkhs.as_ref().map_or(&[], |r| r.centers())
+        self.model.rkhs().map_or(&[], |r| r.centers())
     }
 
     /// Weights of centre `i`: row `i` of `Θ̂_N` (one per output channel).
@@ -472,10 +480,10 @@ fn all_finite(x: &[f64]) -> bool {
 
 /// `‖PB‖₂`, `λ_min(Q)` and, for RKHS controllers, the §7.5 diagnostics of a model.
 pub fn static_diagnostics(model: &ClosedLoop, scenario: &Scenario) -> StaticDiagnostics {
-    let norm_pb = model.outer.norm_pb();
-    let lambda_min_q = model.outer.lambda_min_q();
-    let rkhs = model.rkhs.as_ref().map(|term| {
-        let domain = VelocityDomain::sample(&model.trajectory, &scenario.diagnostics);
+    let norm_pb = model.outer().norm_pb();
+    let lambda_min_q = model.outer().lambda_min_q();
+    let rkhs = model.rkhs().map(|term| {
+        let domain = VelocityDomain::sample(model.trajectory(), &scenario.diagnostics);
         term.diagnostics(&domain, norm_pb, lambda_min_q)
     });
     StaticDiagnostics {

@@ -80,7 +80,7 @@ impl PowerMapState {
     /// `None` when the focused controller has no kernel term.
     pub fn values(&mut self, wb: &Workbench) -> Option<&[f64]> {
         let run = wb.focused()?;
-        let term = run.sim.model().rkhs.as_ref()?;
+        let term = run.sim.model().rkhs()?;
         let key = CacheKey {
             centers: term.centers().iter().map(|c| [c.x, c.y, c.z]).collect(),
             length_scale: term.length_scale(),
@@ -161,7 +161,7 @@ fn power_map_ui(
         .filter(|c| (c[normal] - slice.offset_mps).abs() < ell)
         .map(|c| [c[slice.u], c[slice.w]])
         .collect();
-    let traj = &run.sim.model().trajectory;
+    let traj = run.sim.model().trajectory();
     let curve: Vec<[f64; 2]> = (0..=240)
         .map(|i| {
             let v = traj.at(traj.period_s() * f64::from(i) / 240.0).velocity_mps;

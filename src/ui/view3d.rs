@@ -73,7 +73,7 @@ fn user_curves(wb: &Workbench) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
     let Some(run) = run else {
         return (Vec::new(), Vec::new());
     };
-    let traj = &run.sim.model().trajectory;
+    let traj = run.sim.model().trajectory();
     let period = traj.period_s();
     (0..=240)
         .map(|i| {

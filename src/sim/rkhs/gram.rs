@@ -31,6 +31,13 @@ pub enum GramError {
     },
     /// No centres.
     Empty,
+    /// A centre index beyond the layout.
+    NoSuchCenter {
+        /// The index asked for.
+        index: usize,
+        /// Centres in the layout.
+        n_centers: usize,
+    },
 }
 
 impl fmt::Display for GramError {
@@ -51,6 +58,9 @@ impl fmt::Display for GramError {
                 "the Gram matrix is too ill-conditioned (cond₂ = {condition_number:.3e} > {MAX_CONDITION_NUMBER:.0e}); move the centres apart or shorten the length scale"
             ),
             Self::Empty => write!(f, "at least one centre is needed"),
+            Self::NoSuchCenter { index, n_centers } => {
+                write!(f, "no centre {index}: the layout has {n_centers}")
+            }
         }
     }
 }
@@ -144,6 +154,21 @@ pub fn closest_pair_below(centers: &[Vector3<f64>], tolerance: f64) -> Option<(u
         }
     }
     None
+}
+
+/// The centre nearest to `position` other than centre `excluding`, and its distance [m/s];
+/// `None` if there is no other centre.
+pub fn nearest_center(
+    centers: &[Vector3<f64>],
+    position: &Vector3<f64>,
+    excluding: usize,
+) -> Option<(usize, f64)> {
+    centers
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != excluding)
+        .map(|(i, c)| (i, (c - position).norm()))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
 /// `min_{i≠j} ‖ξ_i − ξ_j‖`, `None` for fewer than two centres.

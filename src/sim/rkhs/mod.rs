@@ -53,6 +53,24 @@ impl RkhsTerm {
         })
     }
 
+    /// Moves centre `index` to `position` [m/s] and rebuilds `K`, `K⁻¹` and the grid (`O(N³)`);
+    /// on an error (no such centre, coinciding centres, a singular or ill-conditioned `K`) the
+    /// term is unchanged.
+    pub fn relocate_center(
+        &mut self,
+        index: usize,
+        position: Vector3<f64>,
+    ) -> Result<(), GramError> {
+        let mut centers = self.centers.clone();
+        let n_centers = centers.len();
+        let Some(slot) = centers.get_mut(index) else {
+            return Err(GramError::NoSuchCenter { index, n_centers });
+        };
+        *slot = position;
+        *self = Self::new(centers, self.length_scale)?;
+        Ok(())
+    }
+
     /// Centres `ξ_i` [m/s].
     pub fn centers(&self) -> &[Vector3<f64>] {
         &self.centers

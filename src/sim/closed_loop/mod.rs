@@ -1,8 +1,16 @@
-//! The closed loop: state layout (SPEC §10.1) and the right-hand side `ẋ = F(t, x)` (SPEC §10.2).
+//! The closed loop: the model built from a scenario and the right-hand side `ẋ = F(t, x)`
+//! (SPEC §10.2); the state layout (SPEC §10.1) is in [`layout`], the signals of one evaluation in
+//! [`Signals`].
 //!
 //! [`ClosedLoop::derivative`] is a pure function of `(t, x)` and the model; nothing is held between
 //! calls except scratch buffers in a [`Workspace`]. It also returns the algebraic [`Signals`] of the
 //! evaluation (μ, u1, η_d, τ, …), which the metrics and the history record.
+
+pub mod layout;
+mod signals;
+
+pub use layout::{Block, StateLayout};
+pub use signals::Signals;
 
 use super::disturbance::Disturbance;
 use super::inner_loop::{InnerLoop, gyroscopic_regressor};
@@ -10,158 +18,13 @@ use super::integrator::ZeroBlocks;
 use super::kinematics::EulerTrig;
 use super::outer_loop::OuterLoop;
 use super::plant::Plant;
+use super::rkhs::gram::GramError;
 use super::rkhs::{ActiveCenter, RkhsTerm};
 use super::scenario::{ControllerKind, Scenario, ScenarioError};
 use super::thrust;
 use super::trajectory::Trajectory;
 use nalgebra::{Vector3, Vector6};
 use std::ops::Range;
-
-/// Offsets of the closed-loop state vector (SPEC §10.1); the length is `102 + 3N`.
-pub mod layout {
-    use std::ops::Range;
-
-    /// Position `r` [m] (NED).
-    pub const R: usize = 0;
-    /// Velocity `v` [m/s] (NED).
-    pub const V: usize = 3;
-    /// Euler angles `η = [φ, θ, ψ]` [rad].
-    pub const ETA: usize = 6;
-    /// Body rates `ω` [rad/s].
-    pub const OMEGA: usize = 9;
-    /// Outer reference position `r_ref` [m].
-    pub const R_REF: usize = 12;
-    /// Outer reference velocity `v_ref` [m/s].
-    pub const V_REF: usize = 15;
-    /// Integral state `ξ = ∫(r_ref − r_u)` [m·s].
-    pub const XI: usize = 18;
-    /// Attitude filter output `η_c` [rad].
-    pub const ETA_C: usize = 21;
-    /// Attitude filter derivative `η̇_c` [rad/s].
-    pub const ETA_C_DOT: usize = 24;
-    /// Rate filter output `ω_c` [rad/s].
-    pub const OMEGA_C: usize = 27;
-    /// Rate filter derivative `ω̇_c` [rad/s²].
-    pub const OMEGA_C_DOT: usize = 30;
-    /// Inner reference `ω_ref` [rad/s].
-    pub const OMEGA_REF: usize = 33;
-    /// Integral state `ζ = ∫(ω − ω_ref)` [rad].
-    pub const ZETA: usize = 36;
-    /// `K̂_x`, 6×3 row-major.
-    pub const KX: Range<usize> = 39..57;
-    /// `K̂_r`, 3×3.
-    pub const KR: Range<usize> = 57..66;
-    /// `Θ̂`, 3×3.
-    pub const THETA: Range<usize> = 66..75;
-    /// `K̂_x,rot`, 3×3.
-    pub const KX_ROT: Range<usize> = 75..84;
-    /// `K̂_r,rot`, 3×3.
-    pub const KR_ROT: Range<usize> = 84..93;
-    /// `Θ̂_rot`, 3×3.
-    pub const THETA_ROT: Range<usize> = 93..102;
-    /// Start of `Θ̂_N` (N×3 row-major, row i = centre i).
-    pub const THETA_N: usize = 102;
-    /// First adaptive state.
-    pub const ADAPTIVE: usize = 39;
-    /// Length without the kernel weights.
-    pub const BASE_LEN: usize = 102;
-
-    /// Length of the state for `n_centers` kernel centres.
-    pub const fn state_len(n_centers: usize) -> usize {
-        BASE_LEN + 3 * n_centers
-    }
-
-    /// Human-readable name of the state component at `offset` (for divergence reports).
-    pub fn component_name(offset: usize) -> String {
-        const BLOCKS: [(&str, usize, usize); 20] = [
-            ("r", 0, 3),
-            ("v", 3, 3),
-            ("eta", 6, 3),
-            ("omega", 9, 3),
-            ("r_ref", 12, 3),
-            ("v_ref", 15, 3),
-            ("xi", 18, 3),
-            ("eta_c", 21, 3),
-            ("eta_c_dot", 24, 3),
-            ("omega_c", 27, 3),
-            ("omega_c_dot", 30, 3),
-            ("omega_ref", 33, 3),
-            ("zeta", 36, 3),
-            ("Kx", 39, 18),
-            ("Kr", 57, 9),
-            ("Theta", 66, 9),
-            ("Kx_rot", 75, 9),
-            ("Kr_rot", 84, 9),
-            ("Theta_rot", 93, 9),
-            ("Theta_N", 102, usize::MAX),
-        ];
-        for (name, start, len) in BLOCKS {
-            if offset >= start && offset - start < len {
-                return format!("{name}[{}]", offset - start);
-            }
-        }
-        format!("x[{offset}]")
-    }
-}
-
-/// Algebraic signals of one evaluation of `F(t, x)` (the §16 "intermediates").
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Signals {
-    /// `t` [s].
-    pub t_s: f64,
-    /// `r_u(t)` [m].
-    pub r_user: Vector3<f64>,
-    /// `v_u(t)` [m/s].
-    pub v_user: Vector3<f64>,
-    /// `a_u(t)` [m/s²].
-    pub a_user: Vector3<f64>,
-    /// `r_cmd` (6.2) [N].
-    pub r_cmd: Vector3<f64>,
-    /// `v̇_ref` (6.3) [m/s²].
-    pub vdot_ref: Vector3<f64>,
-    /// `e = [r − r_ref; v − v_ref]` (6.5).
-    pub e: Vector6<f64>,
-    /// `‖e‖`.
-    pub e_norm: f64,
-    /// `μ_bl` (6.6) [N].
-    pub mu_bl: Vector3<f64>,
-    /// `μ_ad` (6.7) [N].
-    pub mu_ad: Vector3<f64>,
-    /// `μ` (6.8) [N].
-    pub mu: Vector3<f64>,
-    /// `u1` (8.1) [N].
-    pub u1: f64,
-    /// `η_d` (8.5) [rad].
-    pub eta_d: Vector3<f64>,
-    /// `ω_cmd` (9.2) [rad/s].
-    pub omega_cmd: Vector3<f64>,
-    /// `r_cmd,rot` (9.3) [rad/s²].
-    pub r_cmd_rot: Vector3<f64>,
-    /// `ω̇_ref` (9.4) [rad/s²].
-    pub omegadot_ref: Vector3<f64>,
-    /// `e_ω = ω − ω_ref` (9.5) [rad/s].
-    pub e_rot: Vector3<f64>,
-    /// `‖e_ω‖` [rad/s].
-    pub e_rot_norm: f64,
-    /// `τ_bl` (9.6) [N·m].
-    pub tau_bl: Vector3<f64>,
-    /// `τ_ad` (9.8) [N·m].
-    pub tau_ad: Vector3<f64>,
-    /// `τ` (9.9) [N·m].
-    pub tau: Vector3<f64>,
-    /// Scalar waveform `f(t)` [N].
-    pub f_n: f64,
-    /// `F_dist` (4.1) [N].
-    pub f_dist: Vector3<f64>,
-    /// `τ_dist` (4.2) [N·m].
-    pub tau_dist: Vector3<f64>,
-    /// Outer adaptation on: the controller adapts and `‖e‖ ≥ d`.
-    pub adapt: bool,
-    /// Inner adaptation on: the controller adapts and `‖e_ω‖ ≥ d_rot`.
-    pub adapt_rot: bool,
-    /// `m_est g − μ_z` [N] (must stay > 0).
-    pub mg_minus_mu_z: f64,
-}
 
 /// Scratch buffers for [`ClosedLoop::derivative`] (no allocation per call).
 #[derive(Debug, Clone, Default)]
@@ -172,25 +35,19 @@ pub struct Workspace {
     pub weights: Vec<f64>,
 }
 
-/// Everything `F(t, x)` needs, built once from a scenario.
+/// Everything `F(t, x)` needs, built once from a scenario (read it through the accessors).
 #[derive(Debug, Clone)]
 pub struct ClosedLoop {
-    /// Vehicle.
-    pub plant: Plant,
-    /// User trajectory.
-    pub trajectory: Trajectory,
-    /// Disturbance.
-    pub disturbance: Disturbance,
-    /// Translational controller.
-    pub outer: OuterLoop,
-    /// Rotational controller.
-    pub inner: InnerLoop,
-    /// Which controller.
-    pub controller: ControllerKind,
+    plant: Plant,
+    trajectory: Trajectory,
+    disturbance: Disturbance,
+    outer: OuterLoop,
+    inner: InnerLoop,
+    controller: ControllerKind,
     /// Kernel term (RKHS controllers only).
-    pub rkhs: Option<RkhsTerm>,
-    /// `γ_N`.
-    pub gamma_n: f64,
+    rkhs: Option<RkhsTerm>,
+    /// `γ_N`, the adaptation rate of the kernel weights (6.15) (`rkhs.gamma`).
+    kernel_gamma: f64,
     /// `(sin ψ_u, cos ψ_u)` of the constant yaw command.
     yaw_sin_cos: (f64, f64),
 }
@@ -252,9 +109,49 @@ impl ClosedLoop {
             inner,
             controller,
             rkhs,
-            gamma_n: scenario.rkhs.gamma,
+            kernel_gamma: scenario.rkhs.gamma,
             yaw_sin_cos: scenario.trajectory.yaw_rad.sin_cos(),
         })
+    }
+
+    /// The vehicle (SPEC §3).
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    /// The user trajectory (SPEC §5).
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.trajectory
+    }
+
+    /// The disturbance (SPEC §4).
+    pub fn disturbance(&self) -> &Disturbance {
+        &self.disturbance
+    }
+
+    /// The translational controller (SPEC §6).
+    pub fn outer(&self) -> &OuterLoop {
+        &self.outer
+    }
+
+    /// The rotational controller (SPEC §9).
+    pub fn inner(&self) -> &InnerLoop {
+        &self.inner
+    }
+
+    /// Which controller flies.
+    pub fn controller(&self) -> ControllerKind {
+        self.controller
+    }
+
+    /// The kernel term `Θ̂_Nᵀ k(v)` (SPEC §7); `None` for baseline and MRAC.
+    pub fn rkhs(&self) -> Option<&RkhsTerm> {
+        self.rkhs.as_ref()
+    }
+
+    /// `γ_N`, the adaptation rate of the kernel weights (6.15).
+    pub fn kernel_gamma(&self) -> f64 {
+        self.kernel_gamma
     }
 
     /// Number of kernel centres `N`.
@@ -262,9 +159,33 @@ impl ClosedLoop {
         self.rkhs.as_ref().map_or(0, RkhsTerm::len)
     }
 
+    /// The layout of this model's state (SPEC §10.1).
+    pub fn layout(&self) -> StateLayout {
+        StateLayout::new(self.n_centers())
+    }
+
     /// Length of the state vector, `102 + 3N`.
     pub fn state_len(&self) -> usize {
-        layout::state_len(self.n_centers())
+        self.layout().state_len()
+    }
+
+    /// Moves kernel centre `index` to `position` [m/s] and rebuilds `K` and `K⁻¹` (SPEC §7.4): the
+    /// layout becomes free-form (`rkhs_custom`), every other part of the model is unchanged. On an
+    /// error (no such centre, a singular or ill-conditioned Gram matrix) nothing changes.
+    pub fn relocate_center(
+        &mut self,
+        index: usize,
+        position: Vector3<f64>,
+    ) -> Result<(), GramError> {
+        let Some(term) = self.rkhs.as_mut() else {
+            return Err(GramError::NoSuchCenter {
+                index,
+                n_centers: 0,
+            });
+        };
+        term.relocate_center(index, position)?;
+        self.controller = ControllerKind::RkhsCustom;
+        Ok(())
     }
 
     /// A workspace sized for this model.
@@ -279,39 +200,39 @@ impl ClosedLoop {
     ///
     /// Inside the dead zones every adaptive derivative is exactly 0 and `K⁻¹ k(v)` is not formed.
     pub fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64], ws: &mut Workspace) -> Signals {
-        let s = self.derivative_sparse(t, x, dx, ws);
+        let s = self.derivative_nonzero_blocks(t, x, dx, ws);
         let zero = Self::zero_blocks(&s);
-        for (b, range) in self.blocks().into_iter().enumerate() {
-            if zero & (1 << b) != 0 {
-                dx[range].fill(0.0);
+        let layout = self.layout();
+        for block in Block::ALL {
+            if zero & block.bit() != 0 {
+                dx[layout.block(block)].fill(0.0);
             }
         }
         s
     }
 
-    /// The state partition used by the block-sparse integrator: plant and controller states
-    /// (always moving), outer gains `K̂_x, K̂_r, Θ̂`, inner gains, kernel weights `Θ̂_N`.
+    /// The state partition used by the block-sparse integrator, in [`Block::ALL`] order.
     pub fn blocks(&self) -> Vec<Range<usize>> {
-        use layout::*;
-        vec![
-            0..ADAPTIVE,
-            KX.start..THETA.end,
-            KX_ROT.start..THETA_ROT.end,
-            THETA_N..self.state_len(),
-        ]
+        self.layout().blocks()
     }
 
     /// Blocks whose derivative is exactly zero for these signals: the outer gains and kernel
     /// weights while `‖e‖ < d` (6.11), the inner gains while `‖e_ω‖ < d_rot` (9.11).
     pub fn zero_blocks(s: &Signals) -> ZeroBlocks {
-        let outer = if s.adapt { 0 } else { 0b1010 };
-        let inner = if s.adapt_rot { 0 } else { 0b0100 };
-        outer | inner
+        let mut zero = 0;
+        if !s.outer_adapting {
+            zero |= Block::OuterGains.bit() | Block::KernelWeights.bit();
+        }
+        if !s.inner_adapting {
+            zero |= Block::InnerGains.bit();
+        }
+        zero
     }
 
-    /// [`ClosedLoop::derivative`] that leaves the blocks named by [`ClosedLoop::zero_blocks`]
-    /// unwritten (their derivative is exactly zero).
-    pub fn derivative_sparse(
+    /// [`ClosedLoop::derivative`] that writes only the blocks whose derivative is not exactly
+    /// zero: the blocks named by [`ClosedLoop::zero_blocks`] of the returned signals are left
+    /// as they were (the block-sparse integrator skips them).
+    pub fn derivative_nonzero_blocks(
         &self,
         t: f64,
         x: &[f64],
@@ -337,8 +258,9 @@ impl ClosedLoop {
         let omega_ref = v3(x, OMEGA_REF);
         let zeta = v3(x, ZETA);
         let user = self.trajectory.at(t);
-        let (f_n, f_dist, tau_dist) = self.disturbance.at(t);
-        let adapts = self.controller.is_adaptive();
+        let (disturbance_n, f_dist, tau_dist) = self.disturbance.at(t);
+        let adaptive = self.controller.is_adaptive();
+        let kernel_weights = self.layout().kernel_weights();
 
         // 2. Command, reference acceleration, tracking error, drag regressor Φ(v) = −‖v‖ v.
         let outer = &self.outer;
@@ -360,14 +282,14 @@ impl ClosedLoop {
         // 3. Baseline, kernel vector, adaptive term, virtual control (6.6)–(6.8).
         let mu_bl = outer.baseline(&e, &vdot_ref, &v, speed);
         let mut mu_ad = Vector3::zeros();
-        if adapts {
+        if adaptive {
             mu_ad += transpose_times(&x[KX], x_t);
             mu_ad += transpose_times(&x[KR], r_cmd.as_slice());
             mu_ad -= transpose_times(&x[THETA], phi_v.as_slice());
             if let Some(term) = &self.rkhs {
                 term.kernel_vector_sparse(&v, &mut ws.active);
                 for a in &ws.active {
-                    let row = THETA_N + 3 * a.index;
+                    let row = kernel_weights.start + 3 * a.index;
                     mu_ad.x -= x[row] * a.value;
                     mu_ad.y -= x[row + 1] * a.value;
                     mu_ad.z -= x[row + 2] * a.value;
@@ -397,7 +319,7 @@ impl ClosedLoop {
         let tau_bl = inner.baseline(&omegadot_ref, &e_rot, &zeta, &omega);
         let phi_rot = gyroscopic_regressor(&omega);
         let mut tau_ad = Vector3::zeros();
-        if adapts {
+        if adaptive {
             tau_ad += transpose_times(&x[KX_ROT], omega.as_slice());
             tau_ad += transpose_times(&x[KR_ROT], r_cmd_rot.as_slice());
             tau_ad -= transpose_times(&x[THETA_ROT], phi_rot.as_slice());
@@ -428,8 +350,8 @@ impl ClosedLoop {
         put3(dx, ZETA, &e_rot);
 
         // 8. Adaptive laws with dead zones (6.11)–(6.15), (9.11).
-        let adapt = adapts && e_norm >= outer.dead_zone;
-        if adapt {
+        let outer_adapting = adaptive && e_norm >= outer.dead_zone;
+        if outer_adapting {
             let s_e = outer.projected_error(&e);
             outer_into(&mut dx[KX], x_t, &s_e, -outer.gamma_x);
             outer_into(&mut dx[KR], r_cmd.as_slice(), &s_e, -outer.gamma_r);
@@ -437,11 +359,16 @@ impl ClosedLoop {
             if let Some(term) = &self.rkhs {
                 ws.weights.resize(term.len(), 0.0);
                 term.gram_weights(&ws.active, &mut ws.weights);
-                outer_into(&mut dx[THETA_N..], &ws.weights, &s_e, self.gamma_n);
+                outer_into(
+                    &mut dx[kernel_weights],
+                    &ws.weights,
+                    &s_e,
+                    self.kernel_gamma,
+                );
             }
         }
-        let adapt_rot = adapts && e_rot_norm >= inner.dead_zone;
-        if adapt_rot {
+        let inner_adapting = adaptive && e_rot_norm >= inner.dead_zone;
+        if inner_adapting {
             let s_w = inner.projected_error(&e_rot);
             outer_into(&mut dx[KX_ROT], omega.as_slice(), &s_w, -inner.gamma_x);
             outer_into(&mut dx[KR_ROT], r_cmd_rot.as_slice(), &s_w, -inner.gamma_r);
@@ -475,11 +402,11 @@ impl ClosedLoop {
             tau_bl,
             tau_ad,
             tau,
-            f_n,
+            disturbance_n,
             f_dist,
             tau_dist,
-            adapt,
-            adapt_rot,
+            outer_adapting,
+            inner_adapting,
             mg_minus_mu_z: cmd.mg_minus_mu_z,
         }
     }

@@ -1,0 +1,182 @@
+//! Offsets of the closed-loop state vector (SPEC §10.1) and its partition into the blocks of the
+//! block-sparse integrator.
+//!
+//! The first [`BASE_LEN`] components have fixed offsets (the constants below); the kernel weights
+//! `Θ̂_N` follow, `3N` of them. The variable part is a [`StateLayout`] value, so every reader asks
+//! it for ranges instead of assuming a length (SPEC v2 appends `3N_rot` weights after `Θ̂_N` and
+//! lets `N` grow between steps).
+
+use crate::sim::integrator::ZeroBlocks;
+use std::ops::Range;
+
+/// Position `r` [m] (NED).
+pub const R: usize = 0;
+/// Velocity `v` [m/s] (NED).
+pub const V: usize = 3;
+/// Euler angles `η = [φ, θ, ψ]` [rad].
+pub const ETA: usize = 6;
+/// Body rates `ω` [rad/s].
+pub const OMEGA: usize = 9;
+/// Outer reference position `r_ref` [m].
+pub const R_REF: usize = 12;
+/// Outer reference velocity `v_ref` [m/s].
+pub const V_REF: usize = 15;
+/// Integral state `ξ = ∫(r_ref − r_u)` [m·s].
+pub const XI: usize = 18;
+/// Attitude filter output `η_c` [rad].
+pub const ETA_C: usize = 21;
+/// Attitude filter derivative `η̇_c` [rad/s].
+pub const ETA_C_DOT: usize = 24;
+/// Rate filter output `ω_c` [rad/s].
+pub const OMEGA_C: usize = 27;
+/// Rate filter derivative `ω̇_c` [rad/s²].
+pub const OMEGA_C_DOT: usize = 30;
+/// Inner reference `ω_ref` [rad/s].
+pub const OMEGA_REF: usize = 33;
+/// Integral state `ζ = ∫(ω − ω_ref)` [rad].
+pub const ZETA: usize = 36;
+/// `K̂_x`, 6×3 row-major.
+pub const KX: Range<usize> = 39..57;
+/// `K̂_r`, 3×3.
+pub const KR: Range<usize> = 57..66;
+/// `Θ̂`, 3×3.
+pub const THETA: Range<usize> = 66..75;
+/// `K̂_x,rot`, 3×3.
+pub const KX_ROT: Range<usize> = 75..84;
+/// `K̂_r,rot`, 3×3.
+pub const KR_ROT: Range<usize> = 84..93;
+/// `Θ̂_rot`, 3×3.
+pub const THETA_ROT: Range<usize> = 93..102;
+/// Start of `Θ̂_N` (N×3 row-major, row i = centre i).
+pub const THETA_N: usize = 102;
+/// First adaptive state.
+pub const ADAPTIVE: usize = 39;
+/// Length without the kernel weights.
+pub const BASE_LEN: usize = 102;
+
+/// The blocks of the state, in state order: what the block-sparse integrator may skip while a
+/// dead zone holds their derivative at exactly zero.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Block {
+    /// Plant, reference models, filters and integrals (offsets 0..39): always moving.
+    Dynamics,
+    /// Outer gains `K̂_x, K̂_r, Θ̂` (6.11)–(6.13): zero while `‖e‖ < d`.
+    OuterGains,
+    /// Inner gains `K̂_x,rot, K̂_r,rot, Θ̂_rot` (9.11): zero while `‖e_ω‖ < d_rot`.
+    InnerGains,
+    /// Kernel weights `Θ̂_N` (6.15): zero while `‖e‖ < d`.
+    KernelWeights,
+}
+
+impl Block {
+    /// Every block, in state order (the order of [`StateLayout::blocks`]).
+    pub const ALL: [Self; 4] = [
+        Self::Dynamics,
+        Self::OuterGains,
+        Self::InnerGains,
+        Self::KernelWeights,
+    ];
+
+    /// This block's bit in a [`ZeroBlocks`] set (its position in [`Block::ALL`]).
+    pub const fn bit(self) -> ZeroBlocks {
+        1 << self as u32
+    }
+}
+
+/// The layout of one model's state: the fixed offsets above plus `3N` kernel weights.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StateLayout {
+    n_centers: usize,
+}
+
+impl StateLayout {
+    /// The layout for `n_centers` kernel centres.
+    pub const fn new(n_centers: usize) -> Self {
+        Self { n_centers }
+    }
+
+    /// Number of kernel centres `N`.
+    pub const fn n_centers(&self) -> usize {
+        self.n_centers
+    }
+
+    /// Length of the state, `102 + 3N`.
+    pub const fn state_len(&self) -> usize {
+        BASE_LEN + 3 * self.n_centers
+    }
+
+    /// `Θ̂_N`, all rows.
+    pub const fn kernel_weights(&self) -> Range<usize> {
+        THETA_N..THETA_N + 3 * self.n_centers
+    }
+
+    /// Row `i` of `Θ̂_N` (the weights of centre `i`, one per output channel), if it exists.
+    pub fn kernel_weight_row(&self, i: usize) -> Option<Range<usize>> {
+        (i < self.n_centers).then(|| THETA_N + 3 * i..THETA_N + 3 * i + 3)
+    }
+
+    /// The state range of one block.
+    pub fn block(&self, block: Block) -> Range<usize> {
+        match block {
+            Block::Dynamics => 0..ADAPTIVE,
+            Block::OuterGains => KX.start..THETA.end,
+            Block::InnerGains => KX_ROT.start..THETA_ROT.end,
+            Block::KernelWeights => self.kernel_weights(),
+        }
+    }
+
+    /// The ranges of [`Block::ALL`], in order: contiguous and covering the state.
+    pub fn blocks(&self) -> Vec<Range<usize>> {
+        Block::ALL.iter().map(|&b| self.block(b)).collect()
+    }
+}
+
+/// Human-readable name of the state component at `offset` (for divergence reports).
+pub fn component_name(offset: usize) -> String {
+    const BLOCKS: [(&str, usize, usize); 20] = [
+        ("r", 0, 3),
+        ("v", 3, 3),
+        ("eta", 6, 3),
+        ("omega", 9, 3),
+        ("r_ref", 12, 3),
+        ("v_ref", 15, 3),
+        ("xi", 18, 3),
+        ("eta_c", 21, 3),
+        ("eta_c_dot", 24, 3),
+        ("omega_c", 27, 3),
+        ("omega_c_dot", 30, 3),
+        ("omega_ref", 33, 3),
+        ("zeta", 36, 3),
+        ("Kx", 39, 18),
+        ("Kr", 57, 9),
+        ("Theta", 66, 9),
+        ("Kx_rot", 75, 9),
+        ("Kr_rot", 84, 9),
+        ("Theta_rot", 93, 9),
+        ("Theta_N", 102, usize::MAX),
+    ];
+    for (name, start, len) in BLOCKS {
+        if offset >= start && offset - start < len {
+            return format!("{name}[{}]", offset - start);
+        }
+    }
+    format!("x[{offset}]")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_are_contiguous_and_cover_the_state() {
+        for n in [0, 1, 27] {
+            let layout = StateLayout::new(n);
+            let blocks = layout.blocks();
+            assert_eq!(blocks[0].start, 0);
+            assert!(blocks.windows(2).all(|w| w[0].end == w[1].start));
+            assert_eq!(blocks.last().map(|b| b.end), Some(layout.state_len()));
+        }
+        assert_eq!(StateLayout::new(2).kernel_weight_row(1), Some(105..108));
+        assert_eq!(StateLayout::new(2).kernel_weight_row(2), None);
+    }
+}

@@ -242,7 +242,7 @@ fn run_command(a: &RunArgs) -> Result<(), String> {
     let result = run(scenario, &file, clock, |sim| {
         if let Some(csv) = csv.as_mut() {
             if sample.is_multiple_of(a.series_every) {
-                series::write_row(csv, sim.state(), sim.signals());
+                series::write_row(csv, &sim.sample());
             }
             sample += 1;
         }

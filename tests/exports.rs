@@ -15,7 +15,7 @@
 use rkhs_mrac::egui;
 use rkhs_mrac::share;
 use rkhs_mrac::sim::ControllerKind;
-use rkhs_mrac::sim::history::HistorySample;
+use rkhs_mrac::sim::sample::Sample;
 use rkhs_mrac::ui::export::{
     self, ExportState, RUN_COLUMNS, scenario_json, series_columns, series_csv,
 };
@@ -89,7 +89,7 @@ fn csv_round_trips_every_history_sample() {
     // Every quantity but the dimensionless ones names its SI unit.
     let unitless = ["e_norm", "adapt", "adapt_rot"];
     for c in RUN_COLUMNS {
-        let has_unit = ["_m", "_mps", "_rad", "_radps", "_n"]
+        let has_unit = ["_m", "_mps", "_rad", "_radps", "_n", "_nm"]
             .iter()
             .any(|u| c.name.ends_with(u));
         assert!(
@@ -99,7 +99,7 @@ fn csv_round_trips_every_history_sample() {
         );
     }
 
-    let samples: Vec<&[HistorySample]> = runs.iter().map(|r| r.sim.history().samples()).collect();
+    let samples: Vec<&[Sample]> = runs.iter().map(|r| r.sim.history().samples()).collect();
     let n = samples[0].len();
     assert!(n > 400, "0.5 s at 1 ms keeps every step: {n} samples");
     assert!(samples.iter().all(|s| s.len() == n), "aligned histories");

@@ -25,7 +25,12 @@ fn dead_zone_changes_live() {
     s.advance_to(10.0);
     // With d = 0.02 < ‖e‖ ≈ 0.07 adaptation runs and the kernel weights move (until the learned
     // term brings ‖e‖ below d).
-    assert!(s.history().samples().iter().any(|x| x.t_s > 5.0 && x.adapt));
+    assert!(
+        s.history()
+            .samples()
+            .iter()
+            .any(|x| x.t_s > 5.0 && x.outer_adapting)
+    );
     let theta_n_after = s.history().samples().last().expect("samples").gains.theta_n;
     assert!(theta_n_after != theta_n_before);
     let err = s.set_dead_zone(-1.0).expect_err("negative width");
@@ -171,7 +176,17 @@ fn history_stays_bounded_and_keeps_short_adaptation_bursts() {
     );
     // With the table values the outer law is on for 95 steps only, between t ≈ 0.24 s and 0.33 s
     // (SPEC §18); the downsampled flags must still show that burst.
-    assert!(samples.iter().take_while(|x| x.t_s < 0.5).any(|x| x.adapt));
-    assert!(samples.iter().filter(|x| x.t_s > 1.0).all(|x| !x.adapt));
+    assert!(
+        samples
+            .iter()
+            .take_while(|x| x.t_s < 0.5)
+            .any(|x| x.outer_adapting)
+    );
+    assert!(
+        samples
+            .iter()
+            .filter(|x| x.t_s > 1.0)
+            .all(|x| !x.outer_adapting)
+    );
     assert_eq!(h.center_weights(samples.len() - 1).len(), 27);
 }

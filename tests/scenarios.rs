@@ -101,7 +101,7 @@ fn cli_run_without_a_file_runs_the_builtin_default() {
     let csv = std::fs::read_to_string(&series).expect("series written");
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    assert_eq!(header, rkhs_mrac::sim::series::COLUMNS);
+    assert_eq!(header, rkhs_mrac::sim::series::column_names());
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
         .collect();

@@ -4,7 +4,7 @@
 //! state" is `k = k_ss…K`, `k_ss = floor(3K/4)`. [`MetricsAccumulator`] keeps running sums, so a
 //! run's metrics cost no memory and can be read while the run is in progress.
 
-use super::closed_loop::{Signals, layout};
+use super::closed_loop::{Signals, StateLayout, layout};
 use super::rkhs::diagnostics::RkhsDiagnostics;
 use serde::{Deserialize, Serialize};
 
@@ -166,14 +166,14 @@ fn frobenius(block: &[f64]) -> f64 {
 }
 
 impl GainNorms {
-    /// Norms of the gain blocks of a state (SPEC §10.1 layout).
-    pub fn of_state(x: &[f64]) -> Self {
+    /// Norms of the gain blocks of a state laid out as `state_layout` (SPEC §10.1).
+    pub fn of_state(x: &[f64], state_layout: &StateLayout) -> Self {
         use layout::*;
         Self {
             kx: frobenius(&x[KX]),
             kr: frobenius(&x[KR]),
             theta: frobenius(&x[THETA]),
-            theta_n: frobenius(x.get(THETA_N..).unwrap_or(&[])),
+            theta_n: frobenius(x.get(state_layout.kernel_weights()).unwrap_or(&[])),
             kx_rot: frobenius(&x[KX_ROT]),
             kr_rot: frobenius(&x[KR_ROT]),
             theta_rot: frobenius(&x[THETA_ROT]),
@@ -297,11 +297,11 @@ impl MetricsAccumulator {
         self.dt_s * self.dead_zone_rot_count as f64
     }
 
-    /// The §13 metrics of a completed run whose final state is `x_final`.
-    pub fn finish(&self, x_final: &[f64], horizon_s: f64) -> FiniteMetrics {
+    /// The §13 metrics of a completed run whose final state is `x_final` (laid out as `layout`).
+    pub fn finish(&self, x_final: &[f64], layout: &StateLayout, horizon_s: f64) -> FiniteMetrics {
         let n = self.count.max(1) as f64;
         let n_ss = self.count_ss.max(1) as f64;
-        let g = GainNorms::of_state(x_final);
+        let g = GainNorms::of_state(x_final, layout);
         FiniteMetrics {
             finite: true,
             mean_error: self.sum_e / n,

@@ -17,6 +17,7 @@ pub mod outer_loop;
 pub mod plant;
 pub mod result;
 pub mod rkhs;
+pub mod sample;
 pub mod scenario;
 pub mod series;
 pub mod simulation;

@@ -7,6 +7,7 @@ use super::integrator::Rk4;
 use super::metrics::{DivergedMetrics, Metrics, MetricsAccumulator, StaticDiagnostics};
 use super::rkhs::diagnostics::VelocityDomain;
 use super::rkhs::gram::closest_pair_below;
+use super::sample::Sample;
 use super::scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
 use nalgebra::Vector3;
 use std::fmt;
@@ -135,12 +136,11 @@ impl Simulation {
 
     fn start(scenario: Scenario, model: ClosedLoop, step: u64, state: Vec<f64>) -> Self {
         let n_steps = scenario.n_steps();
-        let n = model.n_centers();
         let mut sim = Self {
             rk4: Rk4::with_blocks(model.blocks()),
             workspace: model.workspace(),
             metrics: MetricsAccumulator::new(n_steps, scenario.dt_s),
-            history: History::new(n, DEFAULT_CAPACITY),
+            history: History::new(DEFAULT_CAPACITY),
             signals: Signals::default(),
             status: Status::Running,
             diagnostics: None,
@@ -187,7 +187,8 @@ impl Simulation {
         let (d, d_rot) = (self.model.outer().dead_zone, self.model.inner().dead_zone);
         self.metrics
             .record(self.step, &self.state, &self.signals, d, d_rot);
-        self.history.offer(self.step, &self.state, &self.signals);
+        self.history
+            .offer(self.step, &self.state, &self.signals, &self.model.layout());
     }
 
     /// Advances one RK4 step (no-op unless [`Status::Running`]) and returns the status.
@@ -304,6 +305,11 @@ impl Simulation {
         &self.state
     }
 
+    /// The current sample: `x_k` with the signals of `F(t_k, x_k)`, as typed quantities.
+    pub fn sample(&self) -> Sample {
+        Sample::of(self.step, &self.state, &self.signals, &self.model.layout())
+    }
+
     /// Signals of `F(t_k, x_k)` at the current state.
     pub fn signals(&self) -> &Signals {
         &self.signals
@@ -354,9 +360,11 @@ impl Simulation {
     pub fn metrics(&self) -> Option<Metrics> {
         match &self.status {
             Status::Running => None,
-            Status::Finished => Some(Metrics::Finite(
-                self.metrics.finish(&self.state, self.scenario.horizon_s),
-            )),
+            Status::Finished => Some(Metrics::Finite(self.metrics.finish(
+                &self.state,
+                &self.model.layout(),
+                self.scenario.horizon_s,
+            ))),
             Status::Diverged { t_s, reason } => Some(Metrics::Diverged(DivergedMetrics {
                 finite: false,
                 nonfinite_at_s: *t_s,

@@ -17,7 +17,8 @@ use crate::egui;
 use crate::egui::containers::menu::{MenuButton, MenuConfig};
 use crate::share;
 use crate::sim::Scenario;
-use crate::sim::history::HistorySample;
+use crate::sim::sample::Sample;
+use crate::sim::series;
 use crate::workbench::{Command, Run, Workbench};
 use std::fmt::Write as _;
 use std::sync::{Arc, Mutex, PoisonError};
@@ -59,61 +60,8 @@ const STATUS_IN_BAR_S: f64 = 10.0;
 /// Longest status shown in the top bar [characters]; the menu and the tooltip have all of it.
 const BRIEF_CHARS: usize = 44;
 
-/// One quantity of a run in the CSV: its column name (SI unit suffix as in
-/// [`crate::sim::series`]) and how to read it from a history sample.
-#[derive(Debug, Clone, Copy)]
-pub struct Column {
-    /// Name without the controller prefix (`r_x_m`).
-    pub name: &'static str,
-    /// The value of a sample (flags as 0/1).
-    pub value: fn(&HistorySample) -> f64,
-}
-
-const fn col(name: &'static str, value: fn(&HistorySample) -> f64) -> Column {
-    Column { name, value }
-}
-
-/// The quantities written for each run, in column order.
-///
-/// `e_norm` is `‖e‖` of the 6-state outer error (m and m/s mixed, SPEC §6.5); `roll/pitch/yaw`
-/// are the Euler angles `η`; `adapt`, `adapt_rot` are 1 when the outer/inner adaptation was on
-/// at some step since the previous sample; `norm_*` are Frobenius norms of the adaptive gains.
-pub const RUN_COLUMNS: &[Column] = &[
-    col("e_norm", |s| s.e_norm),
-    col("e_rot_norm_radps", |s| s.e_rot_norm),
-    col("r_x_m", |s| s.position_m.x),
-    col("r_y_m", |s| s.position_m.y),
-    col("r_z_m", |s| s.position_m.z),
-    col("r_ref_x_m", |s| s.reference_position_m.x),
-    col("r_ref_y_m", |s| s.reference_position_m.y),
-    col("r_ref_z_m", |s| s.reference_position_m.z),
-    col("r_user_x_m", |s| s.user_position_m.x),
-    col("r_user_y_m", |s| s.user_position_m.y),
-    col("r_user_z_m", |s| s.user_position_m.z),
-    col("v_x_mps", |s| s.velocity_mps.x),
-    col("v_y_mps", |s| s.velocity_mps.y),
-    col("v_z_mps", |s| s.velocity_mps.z),
-    col("v_ref_x_mps", |s| s.reference_velocity_mps.x),
-    col("v_ref_y_mps", |s| s.reference_velocity_mps.y),
-    col("v_ref_z_mps", |s| s.reference_velocity_mps.z),
-    col("v_user_x_mps", |s| s.user_velocity_mps.x),
-    col("v_user_y_mps", |s| s.user_velocity_mps.y),
-    col("v_user_z_mps", |s| s.user_velocity_mps.z),
-    col("roll_rad", |s| s.euler_rad.x),
-    col("pitch_rad", |s| s.euler_rad.y),
-    col("yaw_rad", |s| s.euler_rad.z),
-    col("thrust_n", |s| s.thrust_n),
-    col("disturbance_n", |s| s.disturbance_n),
-    col("adapt", |s| f64::from(u8::from(s.adapt))),
-    col("adapt_rot", |s| f64::from(u8::from(s.adapt_rot))),
-    col("norm_kx", |s| s.gains.kx),
-    col("norm_kr", |s| s.gains.kr),
-    col("norm_theta", |s| s.gains.theta),
-    col("norm_theta_n", |s| s.gains.theta_n),
-    col("norm_kx_rot", |s| s.gains.kx_rot),
-    col("norm_kr_rot", |s| s.gains.kr_rot),
-    col("norm_theta_rot", |s| s.gains.theta_rot),
-];
+/// The quantities written for each run, defined once in the core ([`crate::sim::series`]).
+pub use crate::sim::series::{Column, RUN_COLUMNS};
 
 /// The header of [`series_csv`]: `t_s`, then `<controller>__<column>` for every run and
 /// [`RUN_COLUMNS`] entry (`mrac__e_norm`, `rkhs_cube__r_x_m`, …).
@@ -140,7 +88,7 @@ pub fn series_columns(runs: &[Run]) -> Vec<String> {
 /// Numbers are written in Rust's shortest round-trip form, so they parse back to the identical
 /// `f64`.
 pub fn series_csv(runs: &[Run]) -> String {
-    let histories: Vec<&[HistorySample]> = runs.iter().map(|r| r.sim.history().samples()).collect();
+    let histories: Vec<&[Sample]> = runs.iter().map(|r| r.sim.history().samples()).collect();
     let rows: usize = histories.iter().map(|h| h.len()).max().unwrap_or(0);
     let mut out = String::with_capacity((rows + 1) * (1 + runs.len() * RUN_COLUMNS.len()) * 12);
     out.push_str(&series_columns(runs).join(","));
@@ -158,9 +106,7 @@ pub fn series_csv(runs: &[Run]) -> String {
         for (h, i) in histories.iter().zip(next.iter_mut()) {
             match h.get(*i) {
                 Some(s) if s.t_s.total_cmp(&t).is_eq() => {
-                    for c in RUN_COLUMNS {
-                        let _ = write!(out, ",{}", (c.value)(s));
-                    }
+                    series::write_run_cells(&mut out, s);
                     *i += 1;
                 }
                 _ => out.extend(std::iter::repeat_n(',', RUN_COLUMNS.len())),

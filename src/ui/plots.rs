@@ -4,7 +4,7 @@
 
 use super::theme;
 use crate::egui::{self, Color32};
-use crate::sim::history::HistorySample;
+use crate::sim::sample::Sample;
 use crate::workbench::{Run, Workbench};
 use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, Span};
 
@@ -53,7 +53,7 @@ fn time_plot<'a>(id: &'a str, y_label: &'a str, unit: &'a str, height: f32) -> P
 }
 
 /// Every k-th sample so at most [`MAX_POINTS_PER_CURVE`] remain (the last is always kept).
-fn thinned(samples: &[HistorySample]) -> impl Iterator<Item = &HistorySample> {
+fn thinned(samples: &[Sample]) -> impl Iterator<Item = &Sample> {
     let k = samples.len().div_ceil(MAX_POINTS_PER_CURVE).max(1);
     let last = samples.len().saturating_sub(1);
     samples
@@ -63,17 +63,14 @@ fn thinned(samples: &[HistorySample]) -> impl Iterator<Item = &HistorySample> {
         .map(|(_, s)| s)
 }
 
-fn series(run: &Run, value: impl Fn(&HistorySample) -> f64) -> PlotPoints<'static> {
+fn series(run: &Run, value: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
     thinned(run.sim.history().samples())
         .map(|s| [s.t_s, value(s)])
         .collect()
 }
 
 /// Intervals `[t_a, t_b]` where `flag` holds, each flagged sample covering the stride before it.
-pub fn intervals(
-    samples: &[HistorySample],
-    flag: impl Fn(&HistorySample) -> bool,
-) -> Vec<(f64, f64)> {
+pub fn intervals(samples: &[Sample], flag: impl Fn(&Sample) -> bool) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
     let mut prev_t: Option<f64> = None;
     for s in samples {
@@ -125,7 +122,7 @@ pub fn error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
         );
         if let Some(focused) = wb.focused() {
             // Unnamed: a named span prints its name on every interval.
-            for (a, b) in intervals(focused.sim.history().samples(), |s| s.adapt) {
+            for (a, b) in intervals(focused.sim.history().samples(), |s| s.outer_adapting) {
                 plot.span(Span::new("", a..=b).fill(theme::ADAPTING));
             }
         }
@@ -162,7 +159,7 @@ pub fn rate_error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
 pub fn gains_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
     time_plot("gain_norms", "‖gain‖_F", "", height).show(ui, |plot| {
         let Some(run) = wb.focused() else { return };
-        type Curve = (&'static str, fn(&HistorySample) -> f64, Color32);
+        type Curve = (&'static str, fn(&Sample) -> f64, Color32);
         let curves: [Curve; 7] = [
             ("K̂x", |s| s.gains.kx, Color32::from_rgb(230, 120, 40)),
             ("K̂r", |s| s.gains.kr, Color32::from_rgb(240, 200, 60)),

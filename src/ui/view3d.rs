@@ -60,7 +60,7 @@ fn f32x3(v: &Vector3<f64>) -> [f32; 3] {
 }
 
 /// The samples of the last [`TRAIL_S`] seconds of a run.
-fn trail(run: &Run) -> &[crate::sim::history::HistorySample] {
+fn trail(run: &Run) -> &[crate::sim::sample::Sample] {
     let samples = run.sim.history().samples();
     let t_end = samples.last().map_or(0.0, |s| s.t_s);
     let start = samples.partition_point(|s| s.t_s < t_end - TRAIL_S);

@@ -115,6 +115,15 @@ impl StateLayout {
         (i < self.n_centers).then(|| THETA_N + 3 * i..THETA_N + 3 * i + 3)
     }
 
+    /// `‖row i of Θ̂_N‖` for every centre `i` of the state `x`: the magnitude of centre `i`'s
+    /// learned weights (one implementation for the history, the read model and the views).
+    pub fn kernel_weight_norms<'a>(&self, x: &'a [f64]) -> impl Iterator<Item = f64> + 'a {
+        x.get(self.kernel_weights())
+            .unwrap_or(&[])
+            .chunks_exact(3)
+            .map(|w| (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt())
+    }
+
     /// The state range of one block.
     pub fn block(&self, block: Block) -> Range<usize> {
         match block {

@@ -1,0 +1,80 @@
+//! One sample of a run: the step state `x_k` with the signals of `F(t_k, x_k)` (SPEC §13), as
+//! typed quantities in SI units (NED frame). What the series CSV writes ([`super::series`]) and
+//! the history keeps ([`super::history`]).
+
+use super::closed_loop::{Signals, StateLayout, layout};
+use super::metrics::GainNorms;
+use nalgebra::Vector3;
+
+/// One sample (SI units; NED frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Step index `k`.
+    pub step: u64,
+    /// `t_k` [s].
+    pub t_s: f64,
+    /// `‖e‖` (6.5) (mixed m, m/s).
+    pub e_norm: f64,
+    /// `‖e_ω‖` (9.5) [rad/s].
+    pub e_rot_norm: f64,
+    /// `r` [m].
+    pub position_m: Vector3<f64>,
+    /// `r_ref` [m].
+    pub reference_position_m: Vector3<f64>,
+    /// `r_u` [m].
+    pub user_position_m: Vector3<f64>,
+    /// `v` [m/s].
+    pub velocity_mps: Vector3<f64>,
+    /// `v_ref` [m/s].
+    pub reference_velocity_mps: Vector3<f64>,
+    /// `v_u` [m/s].
+    pub user_velocity_mps: Vector3<f64>,
+    /// `η = [φ, θ, ψ]` [rad].
+    pub euler_rad: Vector3<f64>,
+    /// `ω` [rad/s].
+    pub body_rates_radps: Vector3<f64>,
+    /// `u1` (8.1) [N].
+    pub thrust_n: f64,
+    /// Virtual control `μ` (6.8) [N].
+    pub virtual_control_n: Vector3<f64>,
+    /// Torque `τ` (9.9) [N·m].
+    pub torque_nm: Vector3<f64>,
+    /// Disturbance waveform `f(t)` [N].
+    pub disturbance_n: f64,
+    /// Frobenius norms of the adaptive gains.
+    pub gains: GainNorms,
+    /// The outer adaptive laws ran (`‖e‖ ≥ d`); in a downsampled history: at some step since the
+    /// previous kept sample.
+    pub outer_adapting: bool,
+    /// The inner adaptive laws ran (`‖e_ω‖ ≥ d_rot`); in a downsampled history: at some step
+    /// since the previous kept sample.
+    pub inner_adapting: bool,
+}
+
+impl Sample {
+    /// The sample of step `k`: state `x_k` (laid out as `layout`) and the signals of `F(t_k, x_k)`.
+    pub fn of(step: u64, x: &[f64], s: &Signals, layout: &StateLayout) -> Self {
+        let v3 = |at: usize| Vector3::new(x[at], x[at + 1], x[at + 2]);
+        Self {
+            step,
+            t_s: s.t_s,
+            e_norm: s.e_norm,
+            e_rot_norm: s.e_rot_norm,
+            position_m: v3(layout::R),
+            reference_position_m: v3(layout::R_REF),
+            user_position_m: s.r_user,
+            velocity_mps: v3(layout::V),
+            reference_velocity_mps: v3(layout::V_REF),
+            user_velocity_mps: s.v_user,
+            euler_rad: v3(layout::ETA),
+            body_rates_radps: v3(layout::OMEGA),
+            thrust_n: s.u1,
+            virtual_control_n: s.mu,
+            torque_nm: s.tau,
+            disturbance_n: s.disturbance_n,
+            gains: GainNorms::of_state(x, layout),
+            outer_adapting: s.outer_adapting,
+            inner_adapting: s.inner_adapting,
+        }
+    }
+}

@@ -118,7 +118,8 @@ pub struct RkhsMracApp {
     workbench: Workbench,
     cameras: ViewCameras,
     centers: CenterInteraction,
-    diagnostics: Option<StaticDiagnostics>,
+    /// The focused run's static diagnostics and the generation of the model they describe.
+    diagnostics: Option<(u64, StaticDiagnostics)>,
     io: ExportState,
     tab: Tab,
     analysis: AnalysisState,
@@ -220,22 +221,7 @@ impl RkhsMracApp {
 
     /// Applies a command as if a widget had issued it.
     pub fn apply(&mut self, command: Command) {
-        let restart_diag = matches!(
-            command,
-            Command::MoveCenter { .. }
-                | Command::SetFocus(_)
-                | Command::SetLengthScale(_)
-                | Command::SetCube { .. }
-                | Command::SetTorus { .. }
-                | Command::ApplyPreset(_)
-                | Command::LoadScenario(_)
-                | Command::SetCompared(..)
-                | Command::Reset
-        );
         self.workbench.apply(command);
-        if restart_diag {
-            self.diagnostics = None;
-        }
     }
 
     /// What is persisted now.
@@ -247,15 +233,22 @@ impl RkhsMracApp {
         }
     }
 
-    /// Recomputes the focused run's static diagnostics when they are stale, except while a
-    /// centre is being dragged (each move would recompute the power function over 9 621 points).
+    /// Recomputes the focused run's static diagnostics when its model changed (a new generation),
+    /// except while a centre is being dragged (each move would recompute the power function over
+    /// 9 621 points).
     fn refresh_diagnostics(&mut self) {
-        if self.diagnostics.is_some() || self.centers.dragging.is_some() {
+        if self.current_diagnostics().is_some() || self.centers.dragging.is_some() {
             return;
         }
         if let Some(run) = self.workbench.focused_mut() {
-            self.diagnostics = Some(run.sim.static_diagnostics().clone());
+            let generation = run.sim.generation();
+            self.diagnostics = Some((generation, run.sim.static_diagnostics().clone()));
         }
+    }
+
+    /// The focused run's static diagnostics, if they describe its current model.
+    fn current_diagnostics(&self) -> Option<&StaticDiagnostics> {
+        current_diagnostics(&self.workbench, &self.diagnostics)
     }
 
     fn top_bar_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
@@ -361,6 +354,18 @@ impl RkhsMracApp {
     }
 }
 
+/// The cached diagnostics if they were computed for the focused run's current model.
+fn current_diagnostics<'a>(
+    wb: &Workbench,
+    cached: &'a Option<(u64, StaticDiagnostics)>,
+) -> Option<&'a StaticDiagnostics> {
+    let generation = wb.focused()?.sim.generation();
+    cached
+        .as_ref()
+        .filter(|(g, _)| *g == generation)
+        .map(|(_, d)| d)
+}
+
 fn status_summary_ui(ui: &mut egui::Ui, wb: &Workbench) {
     for (kind, status) in wb.statuses() {
         let color = theme::controller_color(kind);
@@ -419,7 +424,7 @@ impl eframe::App for RkhsMracApp {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     dismiss = notice_ui(ui, &self.workbench);
                     let cx = ControlsContext {
-                        diagnostics: self.diagnostics.as_ref(),
+                        diagnostics: self.current_diagnostics(),
                     };
                     commands.extend(controls_ui(ui, self.workbench.settings(), &cx));
                 });
@@ -497,7 +502,7 @@ impl eframe::App for RkhsMracApp {
             ui.ctx(),
             &mut self.power_map,
             &self.workbench,
-            self.diagnostics.as_ref(),
+            current_diagnostics(&self.workbench, &self.diagnostics),
         );
         if self.analysis.advance(FRAME_BUDGET_S) {
             ui.ctx().request_repaint();

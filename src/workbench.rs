@@ -7,9 +7,10 @@
 //! of the number of centres or of the time grid restarts the runs it concerns, and says so.
 
 use crate::presets::Preset;
-use crate::sim::closed_loop::ClosedLoop;
-use crate::sim::scenario::{ControllerKind, DisturbanceKind, Scenario};
-use crate::sim::{Simulation, Status};
+use crate::sim::history::DEFAULT_CAPACITY;
+use crate::sim::scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
+use crate::sim::simulation::too_close;
+use crate::sim::{Applied, Prepared, Simulation, Status};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +19,11 @@ pub const MAX_STEPS_PER_FRAME: u64 = 4000;
 
 /// Simulation speed range [× real time].
 pub const SPEED_RANGE: std::ops::RangeInclusive<f64> = 0.05..=50.0;
+
+/// A dragged centre may come no closer than this fraction of `ℓ` to another centre: the Gram
+/// matrix would be singular to working precision long before the centres meet exactly (the core
+/// itself refuses only `1e-9 ℓ`, or an ill-conditioned matrix).
+pub const MOVE_MIN_SEPARATION_FRACTION: f64 = 1e-3;
 
 /// What the user chose; persisted across restarts (never the runtime state).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -241,6 +247,11 @@ impl Workbench {
         }
     }
 
+    /// A run of `scenario` recording the history the plots draw.
+    fn fly(scenario: Scenario) -> Result<Simulation, ScenarioError> {
+        Simulation::new(scenario).map(|sim| sim.with_history(DEFAULT_CAPACITY))
+    }
+
     /// Restarts every run from the settings.
     fn rebuild_runs(&mut self) -> Result<(), String> {
         let runs = self
@@ -248,7 +259,7 @@ impl Workbench {
             .compare
             .iter()
             .map(|&kind| {
-                Simulation::new(self.scenario_for(kind))
+                Self::fly(self.scenario_for(kind))
                     .map(|sim| Run { kind, sim })
                     .map_err(|e| format!("{}: {e}", kind.as_str()))
             })
@@ -267,8 +278,8 @@ impl Workbench {
         for run in &self.runs {
             let mut s = scenario.clone();
             s.controller.kind = run.kind;
-            match s.validate().and_then(|()| ClosedLoop::new(&s)) {
-                Ok(model) => built.push((s, model)),
+            match Prepared::new(s) {
+                Ok(prepared) => built.push(prepared),
                 Err(e) => {
                     self.warn(format!("change refused: {e}"));
                     return;
@@ -277,16 +288,9 @@ impl Workbench {
         }
         self.settings.scenario = scenario;
         let mut restarted = Vec::new();
-        for (run, (s, model)) in self.runs.iter_mut().zip(built) {
-            match run.sim.restart_reason(&s, &model) {
-                None => {
-                    // Cannot fail: the layout and time grid were just checked.
-                    let _ = run.sim.apply_model(s, model);
-                }
-                Some(why) => {
-                    run.sim = Simulation::from_model(s, model);
-                    restarted.push(format!("{} ({why})", run.kind.as_str()));
-                }
+        for (run, prepared) in self.runs.iter_mut().zip(built) {
+            if let Applied::Restarted(why) = run.sim.apply_or_restart(prepared) {
+                restarted.push(format!("{} ({why})", run.kind.as_str()));
             }
         }
         if restarted.is_empty() {
@@ -347,13 +351,7 @@ impl Workbench {
                 self.change_scenario(s);
             }
             Command::SetDisturbanceAmplitude(a) => {
-                let d = &mut s.disturbance;
-                match d.kind {
-                    DisturbanceKind::None => {}
-                    DisturbanceKind::Sine => d.sine.amplitude_n = a,
-                    DisturbanceKind::Triangle => d.triangle.amplitude_n = a,
-                    DisturbanceKind::Square => d.square.amplitude_n = a,
-                }
+                s.disturbance.set_amplitude_n(a);
                 self.change_scenario(s);
             }
             Command::SetLengthScale(l) => {
@@ -417,7 +415,7 @@ impl Workbench {
         if self.settings.compare.contains(&kind) {
             return;
         }
-        match Simulation::new(self.scenario_for(kind)) {
+        match Self::fly(self.scenario_for(kind)) {
             Ok(sim) => {
                 // Start the newcomer at the others' time so the comparison stays aligned.
                 let mut run = Run { kind, sim };
@@ -431,18 +429,29 @@ impl Workbench {
     }
 
     /// Moves a centre of the focused run; the run becomes `rkhs_custom` with its other centres
-    /// unchanged and its learned weights kept.
+    /// unchanged and its learned weights kept. A move closer than
+    /// [`MOVE_MIN_SEPARATION_FRACTION`]` · ℓ` to another centre is refused.
     fn move_center(&mut self, index: usize, position: [f64; 3]) {
         let focus = self.settings.focus;
         let Some(i) = self.runs.iter().position(|r| r.kind == focus) else {
             return;
         };
         let run = &mut self.runs[i];
-        if !run.kind.is_rkhs() {
+        let Some(length_scale) = run.sim.length_scale().filter(|_| run.kind.is_rkhs()) else {
             self.warn(format!("{} has no kernel centres", focus.as_str()));
             return;
+        };
+        let position = Vector3::from(position);
+        let min_separation = MOVE_MIN_SEPARATION_FRACTION * length_scale;
+        if index < run.sim.n_centers()
+            && let Some((other, distance)) = run.sim.nearest_center(&position, index)
+            && distance <= min_separation
+        {
+            let e = too_close(index, other, distance, min_separation);
+            self.warn(format!("move refused: {e}"));
+            return;
         }
-        match run.sim.move_center(index, Vector3::from(position)) {
+        match run.sim.relocate_center(index, position) {
             Ok(()) => {
                 let custom = ControllerKind::RkhsCustom;
                 let centers = run.sim.scenario().rkhs.custom.centers.clone();

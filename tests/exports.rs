@@ -99,7 +99,7 @@ fn csv_round_trips_every_history_sample() {
         );
     }
 
-    let samples: Vec<&[Sample]> = runs.iter().map(|r| r.sim.history().samples()).collect();
+    let samples: Vec<&[Sample]> = runs.iter().map(|r| r.sim.samples()).collect();
     let n = samples[0].len();
     assert!(n > 400, "0.5 s at 1 ms keeps every step: {n} samples");
     assert!(samples.iter().all(|s| s.len() == n), "aligned histories");
@@ -138,10 +138,7 @@ fn csv_of_misaligned_runs_leaves_the_missing_samples_empty() {
     });
     wb.apply(Command::Step(0.2));
     let runs = wb.runs();
-    let lens: Vec<_> = runs
-        .iter()
-        .map(|r| r.sim.history().samples().len())
-        .collect();
+    let lens: Vec<_> = runs.iter().map(|r| r.sim.samples().len()).collect();
     assert!(lens[1] < lens[0], "cube restarted: {lens:?}");
     let (header, rows) = read_csv(&series_csv(runs));
     assert_eq!(

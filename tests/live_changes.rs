@@ -9,7 +9,9 @@ use rkhs_mrac::sim::history::DEFAULT_CAPACITY;
 use rkhs_mrac::sim::{ChangeError, ControllerKind, DisturbanceKind, Simulation, Status};
 
 fn sim(name: &str) -> Simulation {
-    Simulation::new(common::scenario(name)).expect("valid scenario")
+    Simulation::new(common::scenario(name))
+        .expect("valid scenario")
+        .with_history(DEFAULT_CAPACITY)
 }
 
 #[test]
@@ -21,17 +23,12 @@ fn dead_zone_changes_live() {
     assert_eq!(s.state(), &state_before[..], "the state is kept");
     assert_eq!(s.scenario().outer_loop.dead_zone, 0.02);
     assert_eq!(s.model().outer().dead_zone, 0.02);
-    let theta_n_before: f64 = s.history().samples().last().expect("samples").gains.theta_n;
+    let theta_n_before: f64 = s.samples().last().expect("samples").gains.theta_n;
     s.advance_to(10.0);
     // With d = 0.02 < ‖e‖ ≈ 0.07 adaptation runs and the kernel weights move (until the learned
     // term brings ‖e‖ below d).
-    assert!(
-        s.history()
-            .samples()
-            .iter()
-            .any(|x| x.t_s > 5.0 && x.outer_adapting)
-    );
-    let theta_n_after = s.history().samples().last().expect("samples").gains.theta_n;
+    assert!(s.samples().iter().any(|x| x.t_s > 5.0 && x.outer_adapting));
+    let theta_n_after = s.samples().last().expect("samples").gains.theta_n;
     assert!(theta_n_after != theta_n_before);
     let err = s.set_dead_zone(-1.0).expect_err("negative width");
     assert!(matches!(err, ChangeError::Invalid(_)), "{err}");
@@ -85,7 +82,7 @@ fn moving_a_centre_rebuilds_the_gram_matrix_and_keeps_the_weights() {
     );
     let k_before = s.model().rkhs().expect("RKHS").gram().matrix.clone();
     let target = Vector3::new(0.1, 0.05, 0.0);
-    s.move_center(13, target).expect("free spot");
+    s.relocate_center(13, target).expect("free spot");
     assert_eq!(s.centers()[13], target);
     assert_eq!(s.scenario().controller.kind, ControllerKind::RkhsCustom);
     assert_eq!(s.scenario().rkhs.custom.centers.len(), 27);
@@ -121,7 +118,7 @@ fn moving_a_centre_onto_another_is_refused() {
     let mut s = sim("sine__rkhs_torus.json");
     s.advance(100);
     let centres = s.centers().to_vec();
-    let err = s.move_center(4, centres[7]).expect_err("coincident");
+    let err = s.relocate_center(4, centres[7]).expect_err("coincident");
     let msg = err.to_string();
     assert!(
         msg.contains("rkhs.custom.centers[4]") && msg.contains("coincide with centre 7"),
@@ -130,7 +127,7 @@ fn moving_a_centre_onto_another_is_refused() {
     assert_eq!(s.centers(), &centres[..], "nothing moved");
     assert_eq!(s.scenario().controller.kind, ControllerKind::RkhsTorus);
     assert!(
-        s.move_center(99, Vector3::zeros()).is_err(),
+        s.relocate_center(99, Vector3::zeros()).is_err(),
         "no such centre"
     );
 }
@@ -158,7 +155,7 @@ fn changing_the_number_of_centres_needs_a_restart() {
 fn history_stays_bounded_and_keeps_short_adaptation_bursts() {
     let mut s = sim("sine__rkhs_cube.json");
     s.run_to_end();
-    let h = s.history();
+    let h = s.history().expect("recording");
     let samples = h.samples();
     assert!(
         samples.len() <= DEFAULT_CAPACITY,

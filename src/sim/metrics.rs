@@ -4,8 +4,9 @@
 //! state" is `k = k_ss…K`, `k_ss = floor(3K/4)`. [`MetricsAccumulator`] keeps running sums, so a
 //! run's metrics cost no memory and can be read while the run is in progress.
 
-use super::closed_loop::{Signals, StateLayout, layout};
-use super::rkhs::diagnostics::RkhsDiagnostics;
+use super::closed_loop::{ClosedLoop, Signals, StateLayout, layout};
+use super::rkhs::diagnostics::{RkhsDiagnostics, VelocityDomain};
+use super::scenario::DiagnosticsConfig;
 use serde::{Deserialize, Serialize};
 
 /// The `metrics` object of a finished, finite run (SPEC §13; field names as there).
@@ -140,6 +141,46 @@ pub struct StaticDiagnostics {
     /// RKHS diagnostics (absent for baseline and MRAC).
     #[serde(flatten)]
     pub rkhs: Option<RkhsDiagnostics>,
+}
+
+impl StaticDiagnostics {
+    /// `‖PB‖₂`, `λ_min(Q)` and, for RKHS controllers, the §7.5 diagnostics of a model over the
+    /// velocity domain sampled as `config` says.
+    pub fn of_model(model: &ClosedLoop, config: &DiagnosticsConfig) -> Self {
+        let norm_pb = model.outer().norm_pb();
+        let lambda_min_q = model.outer().lambda_min_q();
+        let rkhs = model.rkhs().map(|term| {
+            let domain = VelocityDomain::sample(model.trajectory(), config);
+            term.diagnostics(&domain, norm_pb, lambda_min_q)
+        });
+        Self {
+            norm_pb,
+            lambda_min_q,
+            rkhs,
+        }
+    }
+
+    /// Whether [`StaticDiagnostics::of_model`] gives the same result for both models: the same
+    /// `P` and `Q` of the outer loop, trajectory, domain sampling, centres and length scale (a new
+    /// dead zone, rate or disturbance leaves the diagnostics as they were).
+    pub fn same_inputs(
+        a: (&ClosedLoop, &DiagnosticsConfig),
+        b: (&ClosedLoop, &DiagnosticsConfig),
+    ) -> bool {
+        let ((ma, ca), (mb, cb)) = (a, b);
+        let kernels_equal = match (ma.rkhs(), mb.rkhs()) {
+            (None, None) => true,
+            (Some(x), Some(y)) => {
+                x.length_scale() == y.length_scale() && x.centers() == y.centers()
+            }
+            _ => false,
+        };
+        ca == cb
+            && ma.outer().p == mb.outer().p
+            && ma.outer().q == mb.outer().q
+            && ma.trajectory() == mb.trajectory()
+            && kernels_equal
+    }
 }
 
 /// Frobenius norms of the adaptive gains at one state.

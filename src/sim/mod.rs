@@ -28,4 +28,4 @@ pub mod trajectory;
 pub use metrics::{Metrics, StaticDiagnostics};
 pub use result::{RunResult, run};
 pub use scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
-pub use simulation::{ChangeError, Simulation, Status};
+pub use simulation::{Applied, ChangeError, DeadZones, Prepared, Simulation, Status};

@@ -50,6 +50,14 @@ impl Trajectory {
         TAU / self.omega_radps
     }
 
+    /// One period sampled at `t = k T_p / segments`, `k = 0…segments` (`segments + 1` points;
+    /// the last closes the curve). `segments` of 0 counts as 1.
+    pub fn over_one_period(&self, segments: usize) -> impl Iterator<Item = TrajectoryPoint> + '_ {
+        let period = self.period_s();
+        let n = segments.max(1);
+        (0..=n).map(move |k| self.at(k as f64 * period / n as f64))
+    }
+
     /// `r_u, v_u, a_u` at `t` (SPEC eqs. 5.1–5.3).
     pub fn at(&self, t: f64) -> TrajectoryPoint {
         let (rt, h, w) = (self.radius_m, self.height_m, self.omega_radps);

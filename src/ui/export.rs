@@ -88,7 +88,7 @@ pub fn series_columns(runs: &[Run]) -> Vec<String> {
 /// Numbers are written in Rust's shortest round-trip form, so they parse back to the identical
 /// `f64`.
 pub fn series_csv(runs: &[Run]) -> String {
-    let histories: Vec<&[Sample]> = runs.iter().map(|r| r.sim.history().samples()).collect();
+    let histories: Vec<&[Sample]> = runs.iter().map(|r| r.sim.samples()).collect();
     let rows: usize = histories.iter().map(|h| h.len()).max().unwrap_or(0);
     let mut out = String::with_capacity((rows + 1) * (1 + runs.len() * RUN_COLUMNS.len()) * 12);
     out.push_str(&series_columns(runs).join(","));

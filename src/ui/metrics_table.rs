@@ -43,7 +43,7 @@ pub fn metrics_table_ui(ui: &mut egui::Ui, wb: &Workbench) {
                         )
                         .on_hover_text(reason.as_str()),
                 };
-                let k_ss = m.k_ss() as f64 * sim.scenario().dt_s;
+                let k_ss = sim.steady_state_start_s();
                 match m.steady_state_error() {
                     Some(sse) => ui.label(format!("{sse:.4}")),
                     None => ui.label(egui::RichText::new(format!("after {k_ss:.0} s")).weak()),
@@ -51,17 +51,13 @@ pub fn metrics_table_ui(ui: &mut egui::Ui, wb: &Workbench) {
                 .on_hover_text("Mean ‖e‖ over the last quarter of the horizon (SPEC §13).");
                 ui.label(format!("{:.4}", m.mean_error()));
                 ui.label(format!("{:.4}", m.max_error()));
-                let share = m.time_in_dead_zone_s() / sim.time_s().max(sim.scenario().dt_s);
+                let share = m.time_in_dead_zone_s() / sim.time_s().max(sim.dt_s());
                 ui.label(format!(
                     "{:.1} s ({:.0} %)",
                     m.time_in_dead_zone_s(),
                     100.0 * share.min(1.0)
                 ));
-                let theta_n = sim
-                    .history()
-                    .samples()
-                    .last()
-                    .map_or(0.0, |s| s.gains.theta_n);
+                let theta_n = sim.gain_norms().theta_n;
                 if run.kind.is_rkhs() {
                     ui.label(format!("{theta_n:.3}"));
                 } else {

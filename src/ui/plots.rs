@@ -64,7 +64,7 @@ fn thinned(samples: &[Sample]) -> impl Iterator<Item = &Sample> {
 }
 
 fn series(run: &Run, value: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
-    thinned(run.sim.history().samples())
+    thinned(run.sim.samples())
         .map(|s| [s.t_s, value(s)])
         .collect()
 }
@@ -122,7 +122,7 @@ pub fn error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
         );
         if let Some(focused) = wb.focused() {
             // Unnamed: a named span prints its name on every interval.
-            for (a, b) in intervals(focused.sim.history().samples(), |s| s.outer_adapting) {
+            for (a, b) in intervals(focused.sim.samples(), |s| s.outer_adapting) {
                 plot.span(Span::new("", a..=b).fill(theme::ADAPTING));
             }
         }

@@ -4,6 +4,7 @@
 //! updates while a centre is dragged in the velocity view.
 
 use super::theme;
+use super::view3d::USER_CURVE_SEGMENTS;
 use crate::egui::{self, Color32};
 use crate::sim::StaticDiagnostics;
 use crate::sim::rkhs::diagnostics::PlaneSlice;
@@ -52,11 +53,10 @@ impl Default for PowerMapState {
     }
 }
 
-/// What the cached map was computed from.
+/// What the cached map was computed from: the focused run's model (its generation) and the slice.
 #[derive(Debug, Clone, PartialEq)]
 struct CacheKey {
-    centers: Vec<[f64; 3]>,
-    length_scale: f64,
+    generation: u64,
     slice: [f64; 2],
     plane: usize,
     cells: usize,
@@ -76,20 +76,18 @@ impl PowerMapState {
         }
     }
 
-    /// The map values of the focused run (recomputed only when centres, ℓ or the slice changed);
+    /// The map values of the focused run (recomputed only when its model or the slice changed);
     /// `None` when the focused controller has no kernel term.
     pub fn values(&mut self, wb: &Workbench) -> Option<&[f64]> {
         let run = wb.focused()?;
-        let term = run.sim.model().rkhs()?;
         let key = CacheKey {
-            centers: term.centers().iter().map(|c| [c.x, c.y, c.z]).collect(),
-            length_scale: term.length_scale(),
+            generation: run.sim.generation(),
             slice: [self.offset_mps, HALF_EXTENT_MPS],
             plane: self.plane,
             cells: self.cells,
         };
         if self.cache.as_ref().map(|(k, _)| k) != Some(&key) {
-            let values = term.power_function_slice(&self.slice());
+            let values = run.sim.power_function_slice(&self.slice())?;
             self.cache = Some((key, values));
             self.texture = None;
         }
@@ -152,7 +150,7 @@ fn power_map_ui(
         return;
     };
     let Some(run) = wb.focused() else { return };
-    let ell = run.sim.scenario().rkhs.length_scale;
+    let ell = run.sim.length_scale().unwrap_or(0.0);
     let normal = slice.normal();
     let near: Vec<[f64; 2]> = run
         .sim
@@ -161,12 +159,11 @@ fn power_map_ui(
         .filter(|c| (c[normal] - slice.offset_mps).abs() < ell)
         .map(|c| [c[slice.u], c[slice.w]])
         .collect();
-    let traj = run.sim.model().trajectory();
-    let curve: Vec<[f64; 2]> = (0..=240)
-        .map(|i| {
-            let v = traj.at(traj.period_s() * f64::from(i) / 240.0).velocity_mps;
-            [v[slice.u], v[slice.w]]
-        })
+    let curve: Vec<[f64; 2]> = run
+        .sim
+        .user_velocity_curve(USER_CURVE_SEGMENTS)
+        .iter()
+        .map(|v| [v[slice.u], v[slice.w]])
         .collect();
     let size = (2.0 * HALF_EXTENT_MPS) as f32;
     let [nu, nw] = slice.cells;

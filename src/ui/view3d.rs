@@ -19,6 +19,9 @@ use serde::{Deserialize, Serialize};
 /// Seconds of trail drawn behind each vehicle (two loop periods).
 pub const TRAIL_S: f64 = 12.6;
 
+/// Segments of the drawn user curves over one period.
+pub const USER_CURVE_SEGMENTS: usize = 240;
+
 /// Pick radius around a projected centre [points].
 pub const PICK_RADIUS: f32 = 9.0;
 
@@ -61,7 +64,7 @@ fn f32x3(v: &Vector3<f64>) -> [f32; 3] {
 
 /// The samples of the last [`TRAIL_S`] seconds of a run.
 fn trail(run: &Run) -> &[crate::sim::sample::Sample] {
-    let samples = run.sim.history().samples();
+    let samples = run.sim.samples();
     let t_end = samples.last().map_or(0.0, |s| s.t_s);
     let start = samples.partition_point(|s| s.t_s < t_end - TRAIL_S);
     &samples[start..]
@@ -73,14 +76,12 @@ fn user_curves(wb: &Workbench) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
     let Some(run) = run else {
         return (Vec::new(), Vec::new());
     };
-    let traj = run.sim.model().trajectory();
-    let period = traj.period_s();
-    (0..=240)
-        .map(|i| {
-            let p = traj.at(period * i as f64 / 240.0);
-            (f32x3(&p.position_m), f32x3(&p.velocity_mps))
-        })
-        .unzip()
+    let positions = run.sim.user_curve(USER_CURVE_SEGMENTS);
+    let velocities = run.sim.user_velocity_curve(USER_CURVE_SEGMENTS);
+    (
+        positions.iter().map(f32x3).collect(),
+        velocities.iter().map(f32x3).collect(),
+    )
 }
 
 /// Labels the positive end of each axis with its name.
@@ -138,10 +139,8 @@ pub fn position_view_ui(
             1.0,
         );
         scene.polyline(samples.iter().map(|s| f32x3(&s.position_m)), color, 2.0);
-        let x = run.sim.state();
-        let r = Vector3::new(x[0], x[1], x[2]);
-        let eta = Vector3::new(x[6], x[7], x[8]);
-        let rot = world_from_body(&eta);
+        let r = run.sim.position_m();
+        let rot = world_from_body(&run.sim.euler_rad());
         let arm = 0.08;
         let axis_colors = [
             Color32::from_rgb(240, 80, 80),
@@ -283,23 +282,18 @@ pub fn velocity_view_ui(
     }
     if let Some(run) = wb.focused() {
         let centers = run.sim.centers();
-        let weights: Vec<f64> = (0..centers.len())
-            .map(|i| {
-                run.sim
-                    .center_weights(i)
-                    .map_or(0.0, |w| (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt())
-            })
-            .collect();
+        let weights = run.sim.center_weight_norms();
         let max_w = weights.iter().copied().fold(0.0, f64::max);
         for (i, c) in centers.iter().enumerate() {
+            let weight = weights.get(i).copied().unwrap_or(0.0);
             let fraction = if max_w > 0.0 {
-                (weights[i] / max_w) as f32
+                (weight / max_w) as f32
             } else {
                 0.0
             };
             scene.point(f32x3(c), theme::weight_color(fraction), 10.0);
         }
-        let ell = run.sim.scenario().rkhs.length_scale as f32;
+        let ell = run.sim.length_scale().unwrap_or(0.0) as f32;
         for i in [
             interaction.hovered,
             interaction.selected,
@@ -313,17 +307,9 @@ pub fn velocity_view_ui(
                 scene.ring_point(f32x3(c), theme::SELECTED, 16.0);
             }
         }
-        let x = run.sim.state();
-        scene.point(
-            [x[3] as f32, x[4] as f32, x[5] as f32],
-            theme::controller_color(run.kind),
-            12.0,
-        );
-        scene.ring_point(
-            [x[3] as f32, x[4] as f32, x[5] as f32],
-            Color32::WHITE,
-            14.0,
-        );
+        let v = f32x3(&run.sim.velocity_mps());
+        scene.point(v, theme::controller_color(run.kind), 12.0);
+        scene.ring_point(v, Color32::WHITE, 14.0);
     }
     render::paint(
         ui.painter(),

@@ -31,9 +31,10 @@ impl VelocityDomain {
     /// Samples the user velocity curve and the grid of its bounding box (SPEC eq. 7.8).
     pub fn sample(trajectory: &Trajectory, config: &DiagnosticsConfig) -> Self {
         let m = config.curve_samples.max(1) as usize;
-        let period = trajectory.period_s();
-        let curve: Vec<Vector3<f64>> = (0..m)
-            .map(|k| trajectory.at(k as f64 * period / m as f64).velocity_mps)
+        let curve: Vec<Vector3<f64>> = trajectory
+            .over_one_period(m)
+            .take(m)
+            .map(|p| p.velocity_mps)
             .collect();
         let mut box_lo = curve[0];
         let mut box_hi = curve[0];

@@ -611,6 +611,36 @@ mod tests {
     }
 
     #[test]
+    fn a_drag_closer_than_the_minimum_separation_is_refused() {
+        let mut wb = Workbench::new(Settings::default());
+        wb.apply(Command::SetFocus(ControllerKind::RkhsCube));
+        let run = wb.focused().expect("focus");
+        let ell = run.sim.length_scale().expect("RKHS");
+        // Half the workbench's minimum distance from centre 1: the core alone accepts it.
+        let near =
+            run.sim.centers()[1] + Vector3::new(0.5 * MOVE_MIN_SEPARATION_FRACTION * ell, 0.0, 0.0);
+        let mut core_only = run.sim.clone();
+        core_only
+            .relocate_center(0, near)
+            .expect("the core's own rules allow it");
+        wb.apply(Command::MoveCenter {
+            index: 0,
+            position: near.into(),
+        });
+        let n = wb.notice().expect("a warning");
+        assert_eq!(n.level, Level::Warning);
+        assert!(
+            n.text
+                .starts_with("move refused: rkhs.custom.centers[0]: would coincide with centre 1"),
+            "{}",
+            n.text
+        );
+        let focused = wb.focused().expect("focus");
+        assert_eq!(focused.kind, ControllerKind::RkhsCube, "nothing changed");
+        assert_ne!(focused.sim.centers()[0], near);
+    }
+
+    #[test]
     fn settings_round_trip_through_json() {
         let s = Settings::default();
         let text = serde_json::to_string(&s).expect("serialises");

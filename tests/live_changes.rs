@@ -187,3 +187,26 @@ fn history_stays_bounded_and_keeps_short_adaptation_bursts() {
     );
     assert_eq!(h.center_weights(samples.len() - 1).len(), 27);
 }
+
+#[test]
+fn relocating_a_centre_equals_flying_the_custom_layout_it_makes() {
+    // The move's mechanism rebuilds only the kernel term; applying the custom scenario rebuilds
+    // the whole model. Both must give the same Gram inverse and the same states, bit for bit.
+    let mut moved = sim("sine__rkhs_torus.json");
+    moved.set_dead_zone(0.02).expect("valid");
+    moved.advance_to(2.0);
+    let mut applied = moved.clone();
+    let target = Vector3::new(0.2, -0.1, 0.05);
+    moved.relocate_center(5, target).expect("free spot");
+    let mut custom = applied.scenario().clone();
+    custom.controller.kind = ControllerKind::RkhsCustom;
+    custom.rkhs.custom.centers = applied.centers().iter().map(|c| [c.x, c.y, c.z]).collect();
+    custom.rkhs.custom.centers[5] = [target.x, target.y, target.z];
+    applied.apply(custom).expect("live");
+    assert_eq!(moved.scenario(), applied.scenario());
+    let gram = |s: &Simulation| s.model().rkhs().expect("RKHS").gram().inverse.clone();
+    assert_eq!(gram(&moved), gram(&applied));
+    moved.advance(500);
+    applied.advance(500);
+    assert_eq!(moved.state(), applied.state());
+}

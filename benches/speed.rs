@@ -5,17 +5,23 @@
 //! repetitions). Prints medians over repeated runs; every number in one table comes from the same
 //! process on the same machine, so ratios between rows are meaningful.
 
+use rkhs_mrac::sim::history::DEFAULT_CAPACITY;
 use rkhs_mrac::sim::{Scenario, Simulation};
 use std::time::Instant;
 
-/// Median wall time [s] of integrating `scenario` (set-up excluded), and its status string.
-fn time_run(scenario: &Scenario, repetitions: usize) -> (f64, f64, String) {
+/// Median wall time [s] of integrating `scenario` (set-up excluded), the median set-up time [s]
+/// and the status string; `history` records the app's plotting history as well (the CLI and the
+/// sweeps record none).
+fn time_run(scenario: &Scenario, repetitions: usize, history: bool) -> (f64, f64, String) {
     let mut walls = Vec::with_capacity(repetitions);
     let mut setup = Vec::with_capacity(repetitions);
     let mut status = String::new();
     for _ in 0..repetitions {
         let t0 = Instant::now();
         let mut sim = Simulation::new(scenario.clone()).expect("valid scenario");
+        if history {
+            sim = sim.with_history(DEFAULT_CAPACITY);
+        }
         let t1 = Instant::now();
         sim.run_to_end();
         walls.push(t1.elapsed().as_secs_f64());
@@ -51,9 +57,8 @@ fn mean_active(scenario: &Scenario) -> f64 {
     let mut count = 0usize;
     while sim.status().is_running() {
         sim.advance(50);
-        if let Some(term) = sim.model().rkhs() {
-            let v = nalgebra::Vector3::new(sim.state()[3], sim.state()[4], sim.state()[5]);
-            total += term.kernel_vector(&v).iter().filter(|&&k| k > 0.0).count();
+        if sim.n_centers() > 0 {
+            total += sim.n_active_centers();
             count += 1;
         }
     }
@@ -77,7 +82,7 @@ fn main() {
         "square__rkhs_cube.json",
     ] {
         let s = load(name);
-        let (wall, _, status) = time_run(&s, reps);
+        let (wall, _, status) = time_run(&s, reps, false);
         println!(
             "{:<34} {:>10.4} {:>12.3e} {:>12}",
             name,
@@ -86,6 +91,15 @@ fn main() {
             status
         );
     }
+    let s = load("sine__rkhs_cube.json");
+    let (wall, _, status) = time_run(&s, reps, true);
+    println!(
+        "{:<34} {:>10.4} {:>12.3e} {:>12}",
+        "sine__rkhs_cube.json + history",
+        wall,
+        wall / s.horizon_s,
+        status
+    );
 
     for dead_zone in [0.2, 0.02] {
         for tied in [false, true] {
@@ -106,7 +120,8 @@ fn main() {
                 s.outer_loop.dead_zone = dead_zone;
                 s.horizon_s = if n >= 10 { 10.0 } else { 40.0 };
                 let active = mean_active(&s);
-                let (wall, setup, status) = time_run(&s, if n >= 10 { reps.min(3) } else { reps });
+                let repetitions = if n >= 10 { reps.min(3) } else { reps };
+                let (wall, setup, status) = time_run(&s, repetitions, false);
                 let norm = wall / s.horizon_s;
                 let big_n = f64::from(n).powi(3);
                 println!(

@@ -1,8 +1,10 @@
 //! The headless simulation core: plant, disturbances, trajectories, outer and inner loops, the RKHS
 //! term, the closed loop, RK4, metrics and the scenario format of SPEC.md.
 //!
-//! Pure and deterministic: no UI or web dependency, no clock, no threads. The app, the CLI, the
-//! sweeps ([`sweep`]) and the tests all drive [`simulation::Simulation`] or [`result::run`].
+//! Pure and deterministic: no UI or web dependency, no clock, no threads, no file system (the only
+//! process-wide state is the counter behind `Simulation::generation`, which no number depends
+//! on). The app, the CLI, the sweeps ([`sweep`]) and the tests all drive
+//! [`simulation::Simulation`] or [`result::run`].
 
 pub mod closed_loop;
 pub mod disturbance;

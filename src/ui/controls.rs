@@ -113,13 +113,7 @@ fn disturbance_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Com
     if kind != d.kind {
         commands.push(Command::SetDisturbance(kind));
     }
-    let amplitude = match d.kind {
-        DisturbanceKind::None => None,
-        DisturbanceKind::Sine => Some(d.sine.amplitude_n),
-        DisturbanceKind::Triangle => Some(d.triangle.amplitude_n),
-        DisturbanceKind::Square => Some(d.square.amplitude_n),
-    };
-    if let Some(mut a) = amplitude {
+    if let Some(mut a) = d.amplitude_n() {
         let r = ui.add(
             egui::Slider::new(&mut a, 0.0..=2.0)
                 .text("Amplitude A")

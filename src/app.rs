@@ -13,8 +13,8 @@ use crate::ui::controls::{ControlsContext, controls_ui};
 use crate::ui::export::{ExportState, export_menu_ui, startup_scenario};
 use crate::ui::power_map::{PowerMapState, power_map_window};
 use crate::ui::view3d::{CenterInteraction, ViewCameras, position_view_ui, velocity_view_ui};
-use crate::ui::{metrics_table, plots, theme};
-use crate::workbench::{Command, Level, SPEED_RANGE, Settings, Workbench};
+use crate::ui::{labels, metrics_table, plots, theme};
+use crate::workbench::{Command, Level, RunControl, SPEED_RANGE, Settings, Workbench};
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
@@ -147,7 +147,7 @@ impl RkhsMracApp {
         let mut app = Self::with_persisted(persisted);
         // A shared link's scenario takes precedence over the saved one.
         match startup_scenario() {
-            Some(Ok(scenario)) => app.apply(Command::LoadScenario(Box::new(scenario))),
+            Some(Ok(scenario)) => app.apply(RunControl::LoadScenario(Box::new(scenario))),
             Some(Err(e)) => log::warn!("the shared link's scenario is unusable: {e}"),
             None => {}
         }
@@ -220,7 +220,7 @@ impl RkhsMracApp {
     }
 
     /// Applies a command as if a widget had issued it.
-    pub fn apply(&mut self, command: Command) {
+    pub fn apply(&mut self, command: impl Into<Command>) {
         self.workbench.apply(command);
     }
 
@@ -259,17 +259,17 @@ impl RkhsMracApp {
             ui.separator();
             let playing = self.workbench.settings().playing;
             if ui.button(if playing { "Pause" } else { "Play" }).clicked() {
-                commands.push(Command::SetPlaying(!playing));
+                commands.push(RunControl::SetPlaying(!playing).into());
             }
             if ui.button("Reset").clicked() {
-                commands.push(Command::Reset);
+                commands.push(RunControl::Reset.into());
             }
             if ui
                 .button("Step")
                 .on_hover_text("Advance every run by 10 simulated milliseconds")
                 .clicked()
             {
-                commands.push(Command::Step(0.01));
+                commands.push(RunControl::Step(0.01).into());
             }
             let mut speed = self.workbench.settings().speed;
             if ui
@@ -280,7 +280,7 @@ impl RkhsMracApp {
                 )
                 .changed()
             {
-                commands.push(Command::SetSpeed(speed));
+                commands.push(RunControl::SetSpeed(speed).into());
             }
             let mut loop_runs = self.workbench.settings().loop_runs;
             if ui
@@ -288,7 +288,7 @@ impl RkhsMracApp {
                 .on_hover_text("Restart every run when the horizon is reached")
                 .changed()
             {
-                commands.push(Command::SetLoop(loop_runs));
+                commands.push(RunControl::SetLoop(loop_runs).into());
             }
             ui.separator();
             let horizon = self.workbench.settings().scenario.horizon_s;
@@ -367,10 +367,10 @@ fn current_diagnostics<'a>(
 }
 
 fn status_summary_ui(ui: &mut egui::Ui, wb: &Workbench) {
-    for (kind, status) in wb.statuses() {
-        let color = theme::controller_color(kind);
-        let name = theme::controller_label(kind);
-        match status {
+    for run in wb.runs() {
+        let color = theme::run_color(&run.spec);
+        let name = labels::run_label(&run.spec);
+        match run.sim.status() {
             Status::Running => ui
                 .label(egui::RichText::new(format!("● {name}")).color(color))
                 .on_hover_text("running"),
@@ -600,12 +600,12 @@ pub fn run_native(args: &[String]) -> i32 {
             };
             app.report_after_s = report_after_s;
             if let Some(x) = speed {
-                app.apply(Command::SetSpeed(x));
+                app.apply(RunControl::SetSpeed(x));
             }
             if report_after_s.is_some() {
                 // Measure a steady state: keep the runs flying for the whole report window.
-                app.apply(Command::SetLoop(true));
-                app.apply(Command::SetPlaying(true));
+                app.apply(RunControl::SetLoop(true));
+                app.apply(RunControl::SetPlaying(true));
             }
             Ok(Box::new(app))
         }),

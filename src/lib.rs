@@ -3,7 +3,7 @@
 //! * [`sim`] — the headless core (no UI dependency; usable as a library on its own).
 //! * `cli` — the command line (native only).
 //! * `batch` — the parallel sweep runner behind `rkhs-mrac sweep` (native only).
-//! * `workbench`, `presets` — the experiment the app shows and its commands (no UI dependency).
+//! * `workbench` — the experiment the app shows, its runs, presets and commands (no UI dependency).
 //! * `app`, `ui`, `render` — the interactive visualiser (feature `app`).
 
 // Nothing on a user path may panic (STYLE.md §7); tests (`cfg(test)`) are exempt via clippy.toml.
@@ -11,7 +11,6 @@
 // Units are written in brackets as in SPEC.md (`[m/s]`, `[N·m]`), which rustdoc reads as links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
-pub mod presets;
 pub mod share;
 pub mod sim;
 pub mod workbench;

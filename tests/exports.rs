@@ -19,7 +19,7 @@ use rkhs_mrac::sim::sample::Sample;
 use rkhs_mrac::ui::export::{
     self, ExportState, RUN_COLUMNS, scenario_json, series_columns, series_csv,
 };
-use rkhs_mrac::workbench::{Command, Settings, Workbench};
+use rkhs_mrac::workbench::{RunControl, RunSpec, ScenarioEdit, Settings, Workbench};
 
 /// A tiny CSV reader: header names and rows of cells, nothing quoted.
 fn read_csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
@@ -43,8 +43,8 @@ fn number(cell: &str, what: &str) -> f64 {
 
 fn stepped_workbench(seconds: f64) -> Workbench {
     let mut wb = Workbench::new(Settings::default());
-    wb.apply(Command::SetPlaying(false));
-    wb.apply(Command::Step(seconds));
+    wb.apply(RunControl::SetPlaying(false));
+    wb.apply(RunControl::Step(seconds));
     wb
 }
 
@@ -52,7 +52,7 @@ fn stepped_workbench(seconds: f64) -> Workbench {
 fn csv_round_trips_every_history_sample() {
     let wb = stepped_workbench(0.5);
     let runs = wb.runs();
-    let kinds: Vec<_> = runs.iter().map(|r| r.kind).collect();
+    let kinds: Vec<_> = runs.iter().map(|r| r.kind()).collect();
     assert_eq!(
         kinds,
         [
@@ -132,11 +132,11 @@ fn csv_round_trips_every_history_sample() {
 fn csv_of_misaligned_runs_leaves_the_missing_samples_empty() {
     let mut wb = stepped_workbench(0.5);
     // A new cube size restarts only the cube run at t = 0.
-    wb.apply(Command::SetCube {
+    wb.apply(ScenarioEdit::Cube {
         n_per_axis: 2,
         spacing: 0.8,
     });
-    wb.apply(Command::Step(0.2));
+    wb.apply(RunControl::Step(0.2));
     let runs = wb.runs();
     let lens: Vec<_> = runs.iter().map(|r| r.sim.samples().len()).collect();
     assert!(lens[1] < lens[0], "cube restarted: {lens:?}");
@@ -165,15 +165,13 @@ fn csv_of_misaligned_runs_leaves_the_missing_samples_empty() {
 #[test]
 fn exported_scenario_json_reimports_to_the_same_scenario() {
     let mut wb = stepped_workbench(0.1);
-    wb.apply(Command::SetLengthScale(0.1 + 0.2));
-    wb.apply(Command::SetDeadZone(0.05));
+    wb.apply(ScenarioEdit::LengthScale(0.1 + 0.2));
+    wb.apply(ScenarioEdit::DeadZone(0.05));
     let mut state = ExportState::default();
     let commands = state.receive_import("exported.json", &scenario_json(&wb));
     assert_eq!(
         commands,
-        [Command::LoadScenario(Box::new(
-            wb.settings().scenario.clone()
-        ))]
+        [RunControl::LoadScenario(Box::new(wb.settings().scenario.clone())).into()]
     );
     assert!(!state.status_is_error());
     assert!(
@@ -186,9 +184,11 @@ fn exported_scenario_json_reimports_to_the_same_scenario() {
 #[test]
 fn share_link_restores_the_scenario() {
     let mut wb = stepped_workbench(0.1);
-    wb.apply(Command::SetDisturbanceAmplitude(0.45));
-    wb.apply(Command::SetFocus(ControllerKind::RkhsCube));
-    wb.apply(Command::MoveCenter {
+    wb.apply(ScenarioEdit::DisturbanceAmplitude(0.45));
+    wb.apply(RunControl::SetFocus(RunSpec::plain(
+        ControllerKind::RkhsCube,
+    )));
+    wb.apply(RunControl::MoveCenter {
         index: 3,
         position: [0.1, -0.2, 0.3],
     });

@@ -9,6 +9,7 @@ use rkhs_mrac::app::{Persisted, RkhsMracApp};
 use rkhs_mrac::egui;
 use rkhs_mrac::egui::accesskit::Role;
 use rkhs_mrac::sim::{ControllerKind, DisturbanceKind};
+use rkhs_mrac::workbench::{RunId, RunSpec};
 
 fn app() -> Harness<'static, RkhsMracApp> {
     let mut h = Harness::builder()
@@ -32,7 +33,7 @@ fn the_app_opens_flying_the_comparison() {
     let wb = h.state().workbench();
     assert!(wb.settings().playing);
     assert!(wb.time_s() > t0, "time advances while playing");
-    let kinds: Vec<_> = wb.runs().iter().map(|r| r.kind).collect();
+    let kinds: Vec<_> = wb.runs().iter().map(|r| r.kind()).collect();
     assert_eq!(
         kinds,
         [
@@ -72,7 +73,7 @@ fn choosing_a_disturbance_switches_every_run_live() {
             run.sim.scenario().disturbance.kind,
             DisturbanceKind::Square,
             "{:?}",
-            run.kind
+            run.kind()
         );
         assert_eq!(run.sim.time_s(), t, "live change, no restart");
     }
@@ -89,9 +90,9 @@ fn dead_zone_slider_changes_the_width_in_every_run() {
     assert!((wb.settings().scenario.outer_loop.dead_zone - 0.1).abs() < 1e-9);
     for run in wb.runs() {
         assert!(
-            (run.sim.model().outer().dead_zone - 0.1).abs() < 1e-9,
+            (run.sim.dead_zones().outer - 0.1).abs() < 1e-9,
             "{:?}",
-            run.kind
+            run.kind()
         );
     }
 }
@@ -126,11 +127,7 @@ fn thesis_preset_sets_the_table_dead_zone_and_restarts() {
     h.run_steps(1);
     let wb = h.state().workbench();
     assert_eq!(wb.settings().scenario.outer_loop.dead_zone, 0.2);
-    assert!(
-        wb.runs()
-            .iter()
-            .all(|r| r.sim.model().outer().dead_zone == 0.2)
-    );
+    assert!(wb.runs().iter().all(|r| r.sim.dead_zones().outer == 0.2));
     assert!(wb.time_s() < 0.1, "restarted, t = {}", wb.time_s());
 }
 
@@ -139,7 +136,7 @@ fn dragging_a_centre_moves_it_and_rebuilds_the_gram_matrix() {
     let mut h = app();
     pause(&mut h);
     let wb = h.state().workbench();
-    assert_eq!(wb.settings().focus, ControllerKind::RkhsCube);
+    assert_eq!(wb.settings().focus, RunId::of(ControllerKind::RkhsCube));
     let before = wb.focused().expect("focus").sim.centers().to_vec();
     let k_before = wb
         .focused()
@@ -168,7 +165,7 @@ fn dragging_a_centre_moves_it_and_rebuilds_the_gram_matrix() {
     let wb = h.state().workbench();
     let run = wb.focused().expect("focus");
     assert_eq!(
-        run.kind,
+        run.kind(),
         ControllerKind::RkhsCustom,
         "a dragged cube becomes a custom layout"
     );
@@ -248,7 +245,7 @@ fn edited_settings_survive_a_restart() {
     assert!(
         wb.runs()
             .iter()
-            .all(|r| (r.sim.model().outer().dead_zone - 0.05).abs() < 1e-9)
+            .all(|r| (r.sim.dead_zones().outer - 0.05).abs() < 1e-9)
     );
     assert_eq!(h2.state().cameras(), h.state().cameras());
 }
@@ -350,7 +347,7 @@ fn power_function_view_follows_the_centres() {
         "P_N spans {lo}..{hi} over the slice through the lattice"
     );
     h.state_mut()
-        .apply(rkhs_mrac::workbench::Command::MoveCenter {
+        .apply(rkhs_mrac::workbench::RunControl::MoveCenter {
             index: 13,
             position: [0.3, 0.3, 0.0],
         });
@@ -360,4 +357,49 @@ fn power_function_view_follows_the_centres() {
     let after = map.values(&wb).expect("RKHS focus").to_vec();
     assert_eq!(before.len(), after.len());
     assert!(before != after, "the map changed with the centre");
+}
+
+/// eframe's storage in memory.
+#[derive(Default)]
+struct MemoryStorage(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for MemoryStorage {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn settings_saved_before_run_specs_load_unchanged() {
+    // Written by the app when runs were bare controllers (RON, as eframe stores it), then edited
+    // to a non-default comparison so a silent fall-back to the defaults would show.
+    let saved = include_str!("data/app-settings-before-run-specs.ron").trim();
+    let mut storage = MemoryStorage::default();
+    eframe::Storage::set_string(&mut storage, eframe::APP_KEY, saved.to_owned());
+    let persisted: Persisted =
+        eframe::get_value(&storage, eframe::APP_KEY).expect("the old settings parse");
+    let s = &persisted.settings;
+    assert_eq!(
+        s.compare,
+        [
+            RunSpec::plain(ControllerKind::Mrac),
+            RunSpec::plain(ControllerKind::RkhsTorus)
+        ]
+    );
+    assert_eq!(s.focus, RunId::of(ControllerKind::RkhsTorus));
+    assert_eq!(s.speed, 3.0);
+    // Written back, they are the same text: an earlier build reads what this one saves.
+    let mut written = MemoryStorage::default();
+    eframe::set_value(&mut written, eframe::APP_KEY, &persisted);
+    assert_eq!(
+        eframe::Storage::get_string(&written, eframe::APP_KEY).as_deref(),
+        Some(saved)
+    );
 }

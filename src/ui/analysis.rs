@@ -6,7 +6,7 @@
 //! never freezes — the web build is single-threaded, and natively the same slicing keeps the code
 //! one path. The plots are drawn from the finished points' §13 results, never from stored data.
 
-use super::theme;
+use super::{labels, theme};
 use crate::egui::{self, Color32};
 use crate::sim::scenario::DisturbanceKind;
 use crate::sim::sweep::{IncrementalSweep, SweepSpec, SweepState};
@@ -238,7 +238,7 @@ pub fn curves(
             Experiment::DeadZone => (
                 format!(
                     "{}, {}",
-                    theme::controller_label(s.controller.kind),
+                    labels::controller_label(s.controller.kind),
                     s.disturbance.kind.as_str()
                 ),
                 theme::controller_color(s.controller.kind).gamma_multiply(

@@ -4,12 +4,11 @@
 //! simulation directly. Ranges are those a user can sensibly explore; a value outside the
 //! scenario's rules (typed into a drag value) is refused by the workbench with a visible notice.
 
-use super::theme;
+use super::{labels, theme};
 use crate::egui;
-use crate::presets::Preset;
 use crate::sim::StaticDiagnostics;
 use crate::sim::scenario::{ControllerKind, DisturbanceKind};
-use crate::workbench::{Command, Settings};
+use crate::workbench::{Command, Preset, RunControl, RunSpec, ScenarioEdit, Settings};
 
 /// Largest cube lattice offered in the UI (`n³` centres); the core accepts up to 12³.
 pub const MAX_CUBE_N: u32 = 10;
@@ -44,58 +43,56 @@ fn presets_ui(ui: &mut egui::Ui, commands: &mut Vec<Command>) {
     ui.horizontal_wrapped(|ui| {
         for p in Preset::ALL {
             if ui
-                .button(p.label())
-                .on_hover_text(p.description())
+                .button(labels::preset_label(p))
+                .on_hover_text(labels::preset_description(p))
                 .clicked()
             {
-                commands.push(Command::ApplyPreset(p));
+                commands.push(RunControl::ApplyPreset(p).into());
             }
         }
     });
+}
+
+/// The runs offered for the comparison and the focus: the plain run of every controller that can
+/// fly the edited scenario, then the other runs of the comparison (labelled, with overrides).
+fn offered_runs(settings: &Settings) -> impl Iterator<Item = RunSpec> + '_ {
+    let plain = ControllerKind::ALL
+        .into_iter()
+        .filter(|&kind| settings.offers(kind))
+        .map(RunSpec::plain);
+    let others = settings.compare.iter().filter(|s| !s.is_plain()).cloned();
+    plain.chain(others)
 }
 
 fn controllers_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>) {
     ui.heading("Controllers");
     ui.label("Fly side by side:");
     ui.horizontal_wrapped(|ui| {
-        for kind in ControllerKind::ALL {
-            if kind == ControllerKind::RkhsCustom
-                && settings.scenario.rkhs.custom.centers.is_empty()
-            {
-                continue;
-            }
-            let mut on = settings.compare.contains(&kind);
-            let text = egui::RichText::new(theme::controller_label(kind))
-                .color(theme::controller_color(kind));
+        for spec in offered_runs(settings) {
+            let mut on = settings.compare.iter().any(|s| s.id() == spec.id());
+            let text = egui::RichText::new(labels::run_label(&spec)).color(theme::run_color(&spec));
             if ui.checkbox(&mut on, text).changed() {
-                commands.push(Command::SetCompared(kind, on));
+                commands.push(RunControl::SetCompared(spec, on).into());
             }
         }
     });
-    let mut focus = settings.focus;
+    let mut chosen = None;
     egui::ComboBox::from_label("Controller in detail")
-        .selected_text(theme::controller_label(focus))
+        .selected_text(settings.focused_spec().map_or("", labels::run_label))
         .show_ui(ui, |ui| {
-            for kind in ControllerKind::ALL {
-                if kind == ControllerKind::RkhsCustom
-                    && settings.scenario.rkhs.custom.centers.is_empty()
+            for spec in offered_runs(settings) {
+                let selected = spec.id() == settings.focus;
+                if ui
+                    .selectable_label(selected, labels::run_label(&spec))
+                    .clicked()
+                    && !selected
                 {
-                    continue;
+                    chosen = Some(spec);
                 }
-                ui.selectable_value(&mut focus, kind, theme::controller_label(kind));
             }
         });
-    if focus != settings.focus {
-        commands.push(Command::SetFocus(focus));
-    }
-}
-
-fn disturbance_label(kind: DisturbanceKind) -> &'static str {
-    match kind {
-        DisturbanceKind::None => "None",
-        DisturbanceKind::Sine => "Sine (smooth)",
-        DisturbanceKind::Triangle => "Triangle (continuous)",
-        DisturbanceKind::Square => "Square (discontinuous)",
+    if let Some(spec) = chosen {
+        commands.push(RunControl::SetFocus(spec).into());
     }
 }
 
@@ -104,14 +101,14 @@ fn disturbance_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Com
     let d = &settings.scenario.disturbance;
     let mut kind = d.kind;
     egui::ComboBox::from_label("Disturbance")
-        .selected_text(disturbance_label(kind))
+        .selected_text(labels::disturbance_label(kind))
         .show_ui(ui, |ui| {
             for k in DisturbanceKind::ALL {
-                ui.selectable_value(&mut kind, k, disturbance_label(k));
+                ui.selectable_value(&mut kind, k, labels::disturbance_label(k));
             }
         });
     if kind != d.kind {
-        commands.push(Command::SetDisturbance(kind));
+        commands.push(ScenarioEdit::Disturbance(kind).into());
     }
     if let Some(mut a) = d.amplitude_n() {
         let r = ui.add(
@@ -120,7 +117,7 @@ fn disturbance_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Com
                 .suffix(" N"),
         );
         if r.changed() {
-            commands.push(Command::SetDisturbanceAmplitude(a));
+            commands.push(ScenarioEdit::DisturbanceAmplitude(a).into());
         }
     }
     ui.label(
@@ -145,7 +142,7 @@ fn dead_zone_ui(
             .text("Dead zone d"),
     );
     if r.changed() {
-        commands.push(Command::SetDeadZone(d));
+        commands.push(ScenarioEdit::DeadZone(d).into());
     }
     let rkhs = cx.diagnostics.and_then(|s| s.rkhs.as_ref());
     match rkhs {
@@ -198,7 +195,7 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
         )
         .changed()
     {
-        commands.push(Command::SetLengthScale(ell));
+        commands.push(ScenarioEdit::LengthScale(ell).into());
     }
     let mut gamma = r.gamma;
     if ui
@@ -209,7 +206,7 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
         )
         .changed()
     {
-        commands.push(Command::SetKernelGamma(gamma));
+        commands.push(ScenarioEdit::KernelGamma(gamma).into());
     }
 
     ui.label(egui::RichText::new("Cube lattice").strong());
@@ -243,10 +240,13 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
         )
         .changed();
     if n_changed || s_changed {
-        commands.push(Command::SetCube {
-            n_per_axis: n,
-            spacing,
-        });
+        commands.push(
+            ScenarioEdit::Cube {
+                n_per_axis: n,
+                spacing,
+            }
+            .into(),
+        );
     }
     ui.label(
         egui::RichText::new(format!("N = {} centres", n.pow(3)))
@@ -271,11 +271,14 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
         )
         .changed();
     if changed {
-        commands.push(Command::SetTorus {
-            n_rings: rings,
-            n_per_ring: per_ring,
-            radius,
-        });
+        commands.push(
+            ScenarioEdit::Torus {
+                n_rings: rings,
+                n_per_ring: per_ring,
+                radius,
+            }
+            .into(),
+        );
     }
     ui.label(
         egui::RichText::new(format!(

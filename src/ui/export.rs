@@ -19,7 +19,7 @@ use crate::share;
 use crate::sim::Scenario;
 use crate::sim::sample::Sample;
 use crate::sim::series;
-use crate::workbench::{Command, Run, Workbench};
+use crate::workbench::{Command, Run, RunControl, RunId, Workbench};
 use std::fmt::Write as _;
 use std::sync::{Arc, Mutex, PoisonError};
 
@@ -68,10 +68,19 @@ pub use crate::sim::series::{Column, RUN_COLUMNS};
 pub fn series_columns(runs: &[Run]) -> Vec<String> {
     let mut names = vec!["t_s".to_owned()];
     for run in runs {
-        let prefix = run.kind.as_str();
+        let prefix = column_prefix(&run.id());
         names.extend(RUN_COLUMNS.iter().map(|c| format!("{prefix}__{}", c.name)));
     }
     names
+}
+
+/// A run's id as a column-name prefix: letters, digits and `_` (a label's other characters become
+/// `_`), so the header needs no quoting. A plain run's id is its controller's JSON name.
+fn column_prefix(id: &RunId) -> String {
+    id.as_str()
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect()
 }
 
 /// The downsampled histories of `runs` as one CSV table: the header line first, then one row
@@ -289,7 +298,7 @@ impl ExportState {
                     shorten(&format!("imported `{}`", scenario.name), BRIEF_CHARS),
                     false,
                 );
-                vec![Command::LoadScenario(Box::new(scenario))]
+                vec![RunControl::LoadScenario(Box::new(scenario)).into()]
             }
             Err(e) => {
                 self.set_status_brief(

@@ -1,7 +1,7 @@
 //! The comparison table: the §13 error metrics of every run, live while it flies (the same running
 //! sums the CLI reports, so a finished run shows exactly `rkhs-mrac run`'s numbers).
 
-use super::theme;
+use super::{labels, theme};
 use crate::egui;
 use crate::sim::Status;
 use crate::workbench::Workbench;
@@ -29,8 +29,8 @@ pub fn metrics_table_ui(ui: &mut egui::Ui, wb: &Workbench) {
                 let m = run.sim.metrics_so_far();
                 let sim = &run.sim;
                 ui.label(
-                    egui::RichText::new(theme::controller_label(run.kind))
-                        .color(theme::controller_color(run.kind))
+                    egui::RichText::new(labels::run_label(&run.spec))
+                        .color(theme::run_color(&run.spec))
                         .strong(),
                 );
                 match sim.status() {
@@ -58,7 +58,7 @@ pub fn metrics_table_ui(ui: &mut egui::Ui, wb: &Workbench) {
                     100.0 * share.min(1.0)
                 ));
                 let theta_n = sim.gain_norms().theta_n;
-                if run.kind.is_rkhs() {
+                if run.kind().is_rkhs() {
                     ui.label(format!("{theta_n:.3}"));
                 } else {
                     ui.label("—");

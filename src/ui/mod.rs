@@ -4,6 +4,7 @@
 pub mod analysis;
 pub mod controls;
 pub mod export;
+pub mod labels;
 pub mod metrics_table;
 pub mod plots;
 pub mod power_map;

@@ -2,7 +2,7 @@
 //! intervals where adaptation is on, inner error, adaptive-gain norms, position vs reference per
 //! axis, and the disturbance force. All read the runs' downsampled histories.
 
-use super::theme;
+use super::{labels, theme};
 use crate::egui::{self, Color32};
 use crate::sim::sample::Sample;
 use crate::workbench::{Run, Workbench};
@@ -94,8 +94,8 @@ pub fn intervals(samples: &[Sample], flag: impl Fn(&Sample) -> bool) -> Vec<(f64
     out
 }
 
-fn run_name(run: &Run) -> &'static str {
-    theme::controller_label(run.kind)
+fn run_name(run: &Run) -> &str {
+    labels::run_label(&run.spec)
 }
 
 /// ‖e‖ of every run, the band below the dead-zone width `d`, and (for the focused run) the
@@ -129,7 +129,7 @@ pub fn error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
         for run in wb.runs() {
             plot.line(
                 Line::new(run_name(run), series(run, |s| s.e_norm))
-                    .color(theme::controller_color(run.kind))
+                    .color(theme::run_color(&run.spec))
                     .width(1.5),
             );
         }
@@ -148,7 +148,7 @@ pub fn rate_error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
         for run in wb.runs() {
             plot.line(
                 Line::new(run_name(run), series(run, |s| s.e_rot_norm))
-                    .color(theme::controller_color(run.kind))
+                    .color(theme::run_color(&run.spec))
                     .width(1.5),
             );
         }
@@ -182,7 +182,7 @@ pub fn gains_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
             ),
         ];
         for (name, value, color) in curves {
-            if name == "Θ̂_N" && !run.kind.is_rkhs() {
+            if name == "Θ̂_N" && !run.kind().is_rkhs() {
                 continue;
             }
             plot.line(Line::new(name, series(run, value)).color(color).width(1.5));
@@ -214,7 +214,7 @@ pub fn position_plot(ui: &mut egui::Ui, wb: &Workbench, axis: usize, height: f32
                 format!("r ({})", run_name(run)),
                 series(run, |s| s.position_m[axis]),
             )
-            .color(theme::controller_color(run.kind))
+            .color(theme::run_color(&run.spec))
             .width(1.5),
         );
     });

@@ -2,6 +2,7 @@
 
 use crate::egui::{self, Color32};
 use crate::sim::ControllerKind;
+use crate::workbench::RunSpec;
 
 /// Colour of a controller's curves, trails and table row.
 pub fn controller_color(kind: ControllerKind) -> Color32 {
@@ -14,15 +15,9 @@ pub fn controller_color(kind: ControllerKind) -> Color32 {
     }
 }
 
-/// Human-readable controller name.
-pub fn controller_label(kind: ControllerKind) -> &'static str {
-    match kind {
-        ControllerKind::Baseline => "Baseline",
-        ControllerKind::Mrac => "MRAC",
-        ControllerKind::RkhsCube => "RKHS cube",
-        ControllerKind::RkhsTorus => "RKHS torus",
-        ControllerKind::RkhsCustom => "RKHS custom",
-    }
+/// Colour of a run's curves, trails and table row: its controller's.
+pub fn run_color(spec: &RunSpec) -> Color32 {
+    controller_color(spec.controller)
 }
 
 /// The user's (commanded) trajectory.

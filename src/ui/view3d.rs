@@ -8,11 +8,11 @@
 //!   the plane through it that faces the camera ([`Command::MoveCenter`]); elsewhere a drag
 //!   orbits, a right/middle drag pans, the wheel zooms.
 
-use super::theme;
+use super::{labels, theme};
 use crate::egui::{self, Color32, Pos2, Rect};
 use crate::render::{self, Axis, OrbitCamera, Scene};
 use crate::sim::kinematics::world_from_body;
-use crate::workbench::{Command, Run, Workbench};
+use crate::workbench::{Command, Run, RunControl, Workbench};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -131,7 +131,7 @@ pub fn position_view_ui(
     let (user_r, _) = user_curves(wb);
     scene.polyline(user_r, theme::USER, 2.0);
     for run in wb.runs() {
-        let color = theme::controller_color(run.kind);
+        let color = theme::run_color(&run.spec);
         let samples = trail(run);
         scene.polyline(
             samples.iter().map(|s| f32x3(&s.reference_position_m)),
@@ -173,8 +173,8 @@ fn legend_ui(ui: &egui::Ui, rect: Rect, wb: &Workbench) {
         .iter()
         .map(|r| {
             (
-                theme::controller_label(r.kind).to_owned(),
-                theme::controller_color(r.kind),
+                labels::run_label(&r.spec).to_owned(),
+                theme::run_color(&r.spec),
             )
         })
         .collect();
@@ -252,10 +252,13 @@ pub fn velocity_view_ui(
                     .and_then(|r| r.sim.centers().get(index))
                     .map(f32x3);
                 if current != Some(target) {
-                    commands.push(Command::MoveCenter {
-                        index,
-                        position: target.map(f64::from),
-                    });
+                    commands.push(
+                        RunControl::MoveCenter {
+                            index,
+                            position: target.map(f64::from),
+                        }
+                        .into(),
+                    );
                 }
             }
             if response.drag_stopped() || !response.dragged() {
@@ -273,7 +276,7 @@ pub fn velocity_view_ui(
     let (_, user_v) = user_curves(wb);
     scene.polyline(user_v, theme::USER, 2.0);
     for run in wb.runs() {
-        let color = theme::controller_color(run.kind);
+        let color = theme::run_color(&run.spec);
         scene.polyline(
             trail(run).iter().map(|s| f32x3(&s.velocity_mps)),
             color,
@@ -308,7 +311,7 @@ pub fn velocity_view_ui(
             }
         }
         let v = f32x3(&run.sim.velocity_mps());
-        scene.point(v, theme::controller_color(run.kind), 12.0);
+        scene.point(v, theme::run_color(&run.spec), 12.0);
         scene.ring_point(v, Color32::WHITE, 14.0);
     }
     render::paint(
@@ -343,7 +346,7 @@ pub fn velocity_view_ui(
             );
         }
     }
-    if wb.focused().is_some_and(|r| r.kind.is_rkhs()) {
+    if wb.focused().is_some_and(|r| r.kind().is_rkhs()) {
         ui.painter_at(rect).text(
             rect.right_top() + egui::vec2(-8.0, 6.0),
             egui::Align2::RIGHT_TOP,

@@ -4,7 +4,8 @@
 //! * `cli` — the command line (native only).
 //! * `batch` — the parallel sweep runner behind `rkhs-mrac sweep` (native only).
 //! * `workbench` — the experiment the app shows, its runs, presets and commands (no UI dependency).
-//! * `app`, `ui`, `render` — the interactive visualiser (feature `app`).
+//! * `app`, `ui`, `render` — the interactive visualiser (feature `app`); `files` — what its File
+//!   menu writes, decided without a window.
 
 // Nothing on a user path may panic (STYLE.md §7); tests (`cfg(test)`) are exempt via clippy.toml.
 #![warn(clippy::unwrap_used, clippy::expect_used)]
@@ -22,6 +23,8 @@ pub mod cli;
 
 #[cfg(feature = "app")]
 pub mod app;
+#[cfg(feature = "app")]
+pub mod files;
 #[cfg(feature = "app")]
 pub mod render;
 #[cfg(feature = "app")]

@@ -1,10 +1,15 @@
 //! `rkhs-mrac` entry point: the only place that knows about native vs. web.
 //!
-//! Native: with no arguments (or `app`) it opens the visualiser; otherwise it is the command line
-//! (`rkhs-mrac --help`). Web: `trunk` builds this binary for wasm32 and starts the app in the page's
-//! canvas.
+//! Native: with no arguments (or `app`) it opens the visualiser (`launch_native.rs`); otherwise it
+//! is the command line (`rkhs-mrac --help`). Web: `trunk` builds this binary for wasm32 and
+//! starts the app in the page's canvas (`launch_web.rs`).
 
 #![warn(clippy::unwrap_used, clippy::expect_used)]
+
+#[cfg(all(not(target_arch = "wasm32"), feature = "app"))]
+mod launch_native;
+#[cfg(target_arch = "wasm32")]
+mod launch_web;
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
@@ -12,7 +17,7 @@ fn main() {
     let wants_app = args.is_empty() || args[0] == "app";
     #[cfg(feature = "app")]
     if wants_app {
-        std::process::exit(rkhs_mrac::app::run_native(&args[args.len().min(1)..]));
+        std::process::exit(launch_native::run(&args[args.len().min(1)..]));
     }
     #[cfg(not(feature = "app"))]
     if wants_app {
@@ -24,5 +29,5 @@ fn main() {
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
-    rkhs_mrac::app::start_web();
+    launch_web::start();
 }

@@ -9,16 +9,17 @@
 //!   missing samples as empty cells, as documented on `series_csv`.
 //! * The scenario JSON re-imports to the same scenario (`==`), and a share link restores it.
 //! * An invalid imported file issues no command and leaves the field-path error in the status.
-//! * The PNG crop takes the pixels under a rectangle given in points, and the encoder's output
-//!   decodes to those pixels.
+//! * The PNG crop takes the pixels under a rectangle (the plots, given in points, at the screen's
+//!   pixels per point), and the encoder's output decodes to those pixels.
 
 use rkhs_mrac::egui;
+use rkhs_mrac::files::png::{self as png_file, RgbaImage};
+use rkhs_mrac::files::series_csv::RUN_COLUMNS;
+use rkhs_mrac::files::{scenario_json, series_columns, series_csv};
 use rkhs_mrac::share;
 use rkhs_mrac::sim::ControllerKind;
 use rkhs_mrac::sim::sample::Sample;
-use rkhs_mrac::ui::export::{
-    self, ExportState, RUN_COLUMNS, scenario_json, series_columns, series_csv,
-};
+use rkhs_mrac::ui::file_menu::{self, FileMenu};
 use rkhs_mrac::workbench::{RunControl, RunSpec, ScenarioEdit, Settings, Workbench};
 
 /// A tiny CSV reader: header names and rows of cells, nothing quoted.
@@ -167,7 +168,7 @@ fn exported_scenario_json_reimports_to_the_same_scenario() {
     let mut wb = stepped_workbench(0.1);
     wb.apply(ScenarioEdit::LengthScale(0.1 + 0.2));
     wb.apply(ScenarioEdit::DeadZone(0.05));
-    let mut state = ExportState::default();
+    let mut state = FileMenu::default();
     let commands = state.receive_import("exported.json", &scenario_json(&wb));
     assert_eq!(
         commands,
@@ -201,12 +202,12 @@ fn share_link_restores_the_scenario() {
         share::decode_fragment(url.split_once('#').expect("fragment").1).expect("decodes");
     assert_eq!(&restored, scenario);
     // A native build opens no link.
-    assert!(export::startup_scenario().is_none());
+    assert!(file_menu::startup_scenario().is_none());
 }
 
 #[test]
 fn invalid_import_changes_nothing_and_names_the_field() {
-    let mut state = ExportState::default();
+    let mut state = FileMenu::default();
     let commands = state.receive_import("bad.json", r#"{"rkhs": {"length_scale": -1}}"#);
     assert!(commands.is_empty(), "{commands:?}");
     assert!(state.status_is_error());
@@ -239,35 +240,61 @@ fn invalid_import_changes_nothing_and_names_the_field() {
 fn png_crop_takes_the_pixels_under_the_rectangle() {
     // 20 × 10 pixels whose colour encodes their position.
     let (w, h) = (20usize, 10usize);
-    let pixels = (0..w * h)
-        .map(|i| egui::Color32::from_rgb((i % w) as u8 * 10, (i / w) as u8 * 20, 7))
-        .collect();
-    let image = egui::ColorImage::new([w, h], pixels);
-    // Points (2, 3)–(7, 4.6) at 2 pixels per point: pixels x 4..14, y 6..10 (rounded outwards).
-    let rect = egui::Rect::from_min_max(egui::pos2(2.0, 3.0), egui::pos2(7.0, 4.6));
-    let cropped = export::crop(&image, rect, 2.0).expect("inside");
+    let image = RgbaImage {
+        size: [w, h],
+        pixels: (0..w * h)
+            .map(|i| [(i % w) as u8 * 10, (i / w) as u8 * 20, 7, 255])
+            .collect(),
+    };
+    // Pixels (4, 6)–(14, 9.2): x 4..14, y 6..10 (rounded outwards).
+    let cropped = png_file::crop(&image, [4.0, 6.0], [14.0, 9.2]).expect("inside");
     assert_eq!(cropped.size, [10, 4]);
     assert_eq!(cropped.pixels[0], image.pixels[6 * w + 4]);
     assert_eq!(cropped.pixels[10 * 4 - 1], image.pixels[9 * w + 13]);
     // Partly outside: clipped to the image; wholly outside: nothing.
-    let big = egui::Rect::from_min_max(egui::pos2(-5.0, -5.0), egui::pos2(500.0, 500.0));
-    assert_eq!(
-        export::crop(&image, big, 1.0).expect("overlaps").size,
-        [w, h]
-    );
-    let away = egui::Rect::from_min_max(egui::pos2(50.0, 0.0), egui::pos2(60.0, 5.0));
-    assert!(export::crop(&image, away, 1.0).is_none());
+    let big = png_file::crop(&image, [-5.0, -5.0], [500.0, 500.0]).expect("overlaps");
+    assert_eq!(big.size, [w, h]);
+    assert!(png_file::crop(&image, [50.0, 0.0], [60.0, 5.0]).is_none());
 
-    let bytes = export::encode_png(&cropped).expect("encodes");
+    let bytes = png_file::encode(&cropped).expect("encodes");
     let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     let mut reader = decoder.read_info().expect("a PNG");
     let mut buf = vec![0; reader.output_buffer_size().expect("size")];
     let info = reader.next_frame(&mut buf).expect("a frame");
     assert_eq!((info.width, info.height), (10, 4));
     assert_eq!(info.color_type, png::ColorType::Rgba);
-    let decoded: Vec<egui::Color32> = buf[..info.buffer_size()]
+    let decoded: Vec<[u8; 4]> = buf[..info.buffer_size()]
         .chunks_exact(4)
-        .map(|p| egui::Color32::from_rgba_unmultiplied(p[0], p[1], p[2], p[3]))
+        .map(|p| [p[0], p[1], p[2], p[3]])
         .collect();
     assert_eq!(decoded, cropped.pixels);
+}
+
+#[test]
+fn the_plots_picture_is_the_screenshot_under_the_plots_in_points() {
+    // 20 × 10 pixels at 2 pixels per point; a half-transparent colour so the un-premultiplying
+    // of egui's colours shows.
+    let (w, h) = (20usize, 10usize);
+    let pixels = (0..w * h)
+        .map(|i| {
+            egui::Color32::from_rgba_unmultiplied((i % w) as u8 * 10, (i / w) as u8 * 20, 7, 128)
+        })
+        .collect();
+    let shot = egui::ColorImage::new([w, h], pixels);
+    // Points (2, 3)–(7, 4.6) at 2 pixels per point: pixels x 4..14, y 6..10 (rounded outwards).
+    let rect = egui::Rect::from_min_max(egui::pos2(2.0, 3.0), egui::pos2(7.0, 4.6));
+    let (picture, what) = file_menu::plots_picture(&shot, Some(rect), 2.0);
+    assert_eq!(what, "plots");
+    assert_eq!(picture.size, [10, 4]);
+    assert_eq!(
+        picture.pixels[0],
+        shot.pixels[6 * w + 4].to_srgba_unmultiplied()
+    );
+    // No plot area, or one off the screenshot: the whole window.
+    let away = egui::Rect::from_min_max(egui::pos2(50.0, 0.0), egui::pos2(60.0, 5.0));
+    for rect in [None, Some(away)] {
+        let (picture, what) = file_menu::plots_picture(&shot, rect, 2.0);
+        assert_eq!(picture.size, [w, h]);
+        assert!(what.contains("whole window"), "{what}");
+    }
 }

@@ -3,9 +3,10 @@
 
 pub mod analysis;
 pub mod controls;
-pub mod export;
+pub mod file_menu;
 pub mod labels;
 pub mod metrics_table;
+pub mod notice;
 pub mod plots;
 pub mod power_map;
 pub mod theme;

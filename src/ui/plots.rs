@@ -98,6 +98,21 @@ fn run_name(run: &Run) -> &str {
     labels::run_label(&run.spec)
 }
 
+/// Every time plot, in two columns: ‖e‖ and the gains, ‖e_ω‖ and the disturbance, then the
+/// position per axis; each about a third of the available height.
+pub fn time_plots_ui(ui: &mut egui::Ui, wb: &Workbench) {
+    let plot_h = ((ui.available_height() - 16.0) / 3.0).clamp(90.0, 220.0);
+    ui.columns(2, |cols| {
+        error_plot(&mut cols[0], wb, plot_h);
+        gains_plot(&mut cols[1], wb, plot_h);
+        rate_error_plot(&mut cols[0], wb, plot_h);
+        disturbance_plot(&mut cols[1], wb, plot_h);
+        position_plot(&mut cols[0], wb, 0, plot_h / 1.5);
+        position_plot(&mut cols[1], wb, 1, plot_h / 1.5);
+        position_plot(&mut cols[0], wb, 2, plot_h / 1.5);
+    });
+}
+
 /// ‖e‖ of every run, the band below the dead-zone width `d`, and (for the focused run) the
 /// intervals where the outer adaptation is on.
 pub fn error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {

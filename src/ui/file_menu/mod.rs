@@ -1,26 +1,25 @@
-//! Exports and imports: time series CSV, plots PNG, scenario JSON (export and import), and a
+//! The File menu: time series CSV, plots PNG, scenario JSON (export and import), and a
 //! shareable link that carries the scenario in the URL fragment ([`crate::share`]).
 //!
-//! Everything that decides *what* is written is a plain function of the workbench
-//! ([`series_csv`], [`scenario_json`], [`crop`], [`encode_png`]) or a method of [`ExportState`]
-//! that needs no window ([`ExportState::receive_import`]); where the bytes go — a native file
-//! dialog, a browser download, the page address — is the `platform` module's business.
+//! What is written is decided without a window in [`crate::files`]; this module runs the menu,
+//! the status line, the screenshot of the plots and the import, and the `platform` module knows
+//! where the bytes go — a native file dialog, a browser download, the page address.
+//! [`FileMenu::receive_import`] needs no window either.
 //!
 //! The menu's actions finish at once natively (the dialogs block on click). Two finish frames
 //! later: the PNG, because the screenshot of a frame arrives after it was painted, and the
-//! browser's upload, whose file is read asynchronously. [`ExportState::poll`] completes them.
+//! browser's upload, whose file is read asynchronously. [`FileMenu::poll`] completes them.
 
 mod platform;
 
 use self::platform::{FileKind, HAS_PAGE_ADDRESS, Opened, Outcome, Platform};
 use crate::egui;
 use crate::egui::containers::menu::{MenuButton, MenuConfig};
+use crate::files::png::{self, RgbaImage};
+use crate::files::{self, PLOTS_FILE_NAME, SERIES_FILE_NAME};
 use crate::share;
 use crate::sim::Scenario;
-use crate::sim::sample::Sample;
-use crate::sim::series;
-use crate::workbench::{Command, Run, RunControl, RunId, Workbench};
-use std::fmt::Write as _;
+use crate::workbench::{Command, RunControl, Workbench};
 use std::sync::{Arc, Mutex, PoisonError};
 
 /// The time series table.
@@ -44,12 +43,6 @@ pub const JSON: FileKind = FileKind {
     mime: "application/json",
 };
 
-/// Suggested name of the time series file.
-pub const SERIES_FILE_NAME: &str = "rkhs-mrac-series.csv";
-
-/// Suggested name of the plots picture.
-pub const PLOTS_FILE_NAME: &str = "rkhs-mrac-plots.png";
-
 /// How long the screenshot of the plots may take before the backend is taken not to support
 /// screenshots [s].
 pub const SCREENSHOT_TIMEOUT_S: f64 = 5.0;
@@ -59,165 +52,6 @@ const STATUS_IN_BAR_S: f64 = 10.0;
 
 /// Longest status shown in the top bar [characters]; the menu and the tooltip have all of it.
 const BRIEF_CHARS: usize = 44;
-
-/// The quantities written for each run, defined once in the core ([`crate::sim::series`]).
-pub use crate::sim::series::{Column, RUN_COLUMNS};
-
-/// The header of [`series_csv`]: `t_s`, then `<controller>__<column>` for every run and
-/// [`RUN_COLUMNS`] entry (`mrac__e_norm`, `rkhs_cube__r_x_m`, …).
-pub fn series_columns(runs: &[Run]) -> Vec<String> {
-    let mut names = vec!["t_s".to_owned()];
-    for run in runs {
-        let prefix = column_prefix(&run.id());
-        names.extend(RUN_COLUMNS.iter().map(|c| format!("{prefix}__{}", c.name)));
-    }
-    names
-}
-
-/// A run's id as a column-name prefix: letters, digits and `_` (a label's other characters become
-/// `_`), so the header needs no quoting. A plain run's id is its controller's JSON name.
-fn column_prefix(id: &RunId) -> String {
-    id.as_str()
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
-        .collect()
-}
-
-/// The downsampled histories of `runs` as one CSV table: the header line first, then one row
-/// per sample time, oldest first; comma separated, nothing quoted (names and numbers only).
-///
-/// Design: the runs are joined on the exact sample time `t_s`. Every run of a workbench
-/// integrates the same `dt_s` grid from its own `t = 0` and its history keeps the same steps, so
-/// in the usual case every row is complete and there is one row per sample. When the histories
-/// do not align — a run diverged earlier, or was restarted and has a finer stride than the others
-/// — the table has a row for every time any run sampled, and a run without a sample at that time
-/// leaves its cells empty (a plain reader sees empty fields, a dataframe reader missing values).
-/// One shape for every case keeps the columns the same for every reader.
-///
-/// Numbers are written in Rust's shortest round-trip form, so they parse back to the identical
-/// `f64`.
-pub fn series_csv(runs: &[Run]) -> String {
-    let histories: Vec<&[Sample]> = runs.iter().map(|r| r.sim.samples()).collect();
-    let rows: usize = histories.iter().map(|h| h.len()).max().unwrap_or(0);
-    let mut out = String::with_capacity((rows + 1) * (1 + runs.len() * RUN_COLUMNS.len()) * 12);
-    out.push_str(&series_columns(runs).join(","));
-    out.push('\n');
-    let mut next = vec![0usize; histories.len()];
-    loop {
-        let t = histories
-            .iter()
-            .zip(&next)
-            .filter_map(|(h, &i)| h.get(i).map(|s| s.t_s))
-            .min_by(f64::total_cmp);
-        let Some(t) = t else { break };
-        // Writing to a String cannot fail.
-        let _ = write!(out, "{t}");
-        for (h, i) in histories.iter().zip(next.iter_mut()) {
-            match h.get(*i) {
-                Some(s) if s.t_s.total_cmp(&t).is_eq() => {
-                    series::write_run_cells(&mut out, s);
-                    *i += 1;
-                }
-                _ => out.extend(std::iter::repeat_n(',', RUN_COLUMNS.len())),
-            }
-        }
-        out.push('\n');
-    }
-    out
-}
-
-/// The edited scenario as a complete, pretty scenario file.
-pub fn scenario_json(wb: &Workbench) -> String {
-    let mut text = wb.settings().scenario.to_json_pretty();
-    text.push('\n');
-    text
-}
-
-/// A file name for a scenario: its `name` with characters that file systems dislike replaced by
-/// `_`, and `.json`.
-pub fn scenario_file_name(scenario: &Scenario) -> String {
-    let stem: String = scenario
-        .name
-        .trim()
-        .chars()
-        .map(|c| {
-            if c.is_alphanumeric() || matches!(c, '-' | '_' | '.' | ' ') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .take(100)
-        .collect();
-    let stem = stem.trim_matches(|c: char| c == '.' || c == ' ');
-    if stem.is_empty() {
-        "scenario.json".to_owned()
-    } else {
-        format!("{stem}.json")
-    }
-}
-
-/// The part of `image` under `rect` [points], at `pixels_per_point`; `None` if the rectangle
-/// misses the image or is empty. Edges are rounded outwards to whole pixels.
-pub fn crop(
-    image: &egui::ColorImage,
-    rect: egui::Rect,
-    pixels_per_point: f32,
-) -> Option<egui::ColorImage> {
-    let [w, h] = image.size;
-    let to_px = |v: f32, max: usize| -> usize {
-        if v.is_finite() {
-            (v.max(0.0) as usize).min(max)
-        } else {
-            0
-        }
-    };
-    let x0 = to_px((rect.min.x * pixels_per_point).floor(), w);
-    let y0 = to_px((rect.min.y * pixels_per_point).floor(), h);
-    let x1 = to_px((rect.max.x * pixels_per_point).ceil(), w);
-    let y1 = to_px((rect.max.y * pixels_per_point).ceil(), h);
-    if x1 <= x0 || y1 <= y0 {
-        return None;
-    }
-    let mut pixels = Vec::with_capacity((x1 - x0) * (y1 - y0));
-    for y in y0..y1 {
-        pixels.extend_from_slice(image.pixels.get(y * w + x0..y * w + x1)?);
-    }
-    Some(egui::ColorImage::new([x1 - x0, y1 - y0], pixels))
-}
-
-/// `image` as an 8-bit RGBA PNG.
-pub fn encode_png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
-    let [w, h] = image.size;
-    let (Ok(width), Ok(height)) = (u32::try_from(w), u32::try_from(h)) else {
-        return Err(format!("image of {w}×{h} pixels is too large for PNG"));
-    };
-    if image.pixels.len() != w * h {
-        return Err(format!(
-            "image of {w}×{h} pixels has {} pixels",
-            image.pixels.len()
-        ));
-    }
-    let rgba: Vec<u8> = image
-        .pixels
-        .iter()
-        .flat_map(|p| p.to_srgba_unmultiplied())
-        .collect();
-    let mut bytes = Vec::new();
-    let mut encoder = png::Encoder::new(&mut bytes, width, height);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder
-        .write_header()
-        .map_err(|e| format!("PNG encoding failed: {e}"))?;
-    writer
-        .write_image_data(&rgba)
-        .map_err(|e| format!("PNG encoding failed: {e}"))?;
-    writer
-        .finish()
-        .map_err(|e| format!("PNG encoding failed: {e}"))?;
-    Ok(bytes)
-}
 
 /// The last action's result, for the status line.
 #[derive(Debug, Clone)]
@@ -243,16 +77,17 @@ enum Shot {
     Waiting { slot: ImageSlot, since_s: f64 },
 }
 
-/// State of pending exports/imports (file dialogs, screenshots, uploads) across frames.
+/// The File menu's state: pending exports, imports and share links (file dialogs, screenshots,
+/// uploads) across frames, and the last action's status.
 #[derive(Debug, Default)]
-pub struct ExportState {
+pub struct FileMenu {
     platform: Platform,
     status: Option<StatusLine>,
     share_text: Option<String>,
     shot: Shot,
 }
 
-impl ExportState {
+impl FileMenu {
     /// Called once per frame after drawing: finishes pending work (a screenshot arrived, a file
     /// was picked or uploaded) and returns the commands that result (e.g. a loaded scenario).
     /// `plots_rect` is where the plots were drawn this frame [points].
@@ -341,16 +176,16 @@ impl ExportState {
     }
 
     fn export_series(&mut self, wb: &Workbench) {
-        let csv = series_csv(wb.runs());
+        let csv = files::series_csv(wb.runs());
         let result = self.platform.save(CSV, SERIES_FILE_NAME, csv.as_bytes());
         self.report_save("time series", result);
     }
 
     fn export_scenario(&mut self, wb: &Workbench) {
-        let name = scenario_file_name(&wb.settings().scenario);
+        let name = files::scenario_file_name(&wb.settings().scenario);
         let result = self
             .platform
-            .save(JSON, &name, scenario_json(wb).as_bytes());
+            .save(JSON, &name, files::scenario_json(wb).as_bytes());
         self.report_save("scenario", result);
     }
 
@@ -455,22 +290,41 @@ impl ExportState {
         plots_rect: Option<egui::Rect>,
         pixels_per_point: f32,
     ) {
-        let (picture, what) = match plots_rect.and_then(|r| crop(image, r, pixels_per_point)) {
-            Some(cropped) => (cropped, "plots"),
-            None => (
-                image.clone(),
-                "plots (whole window: no plot area was reported this frame)",
-            ),
-        };
-        let result =
-            encode_png(&picture).and_then(|bytes| self.platform.save(PNG, PLOTS_FILE_NAME, &bytes));
+        let (picture, what) = plots_picture(image, plots_rect, pixels_per_point);
+        let result = png::encode(&picture)
+            .and_then(|bytes| self.platform.save(PNG, PLOTS_FILE_NAME, &bytes));
         self.report_save(what, result);
     }
 }
 
-/// The export/import buttons (in the top bar's "File" menu), followed by a short status of the
-/// last action for a few seconds.
-pub fn export_menu_ui(ui: &mut egui::Ui, state: &mut ExportState, wb: &Workbench) -> Vec<Command> {
+/// The pixels of a screenshot under `rect` [points], and what they show: the plots, or the whole
+/// window when no plot area was reported or it misses the screenshot.
+pub fn plots_picture(
+    image: &egui::ColorImage,
+    rect: Option<egui::Rect>,
+    pixels_per_point: f32,
+) -> (RgbaImage, &'static str) {
+    let whole = RgbaImage {
+        size: image.size,
+        pixels: image
+            .pixels
+            .iter()
+            .map(|p| p.to_srgba_unmultiplied())
+            .collect(),
+    };
+    let to_px = |p: egui::Pos2| [p.x * pixels_per_point, p.y * pixels_per_point];
+    match rect.and_then(|r| png::crop(&whole, to_px(r.min), to_px(r.max))) {
+        Some(cropped) => (cropped, "plots"),
+        None => (
+            whole,
+            "plots (whole window: no plot area was reported this frame)",
+        ),
+    }
+}
+
+/// The "File" menu button of the top bar with the export, import and share actions, followed by a
+/// short status of the last action for a few seconds.
+pub fn file_menu_ui(ui: &mut egui::Ui, state: &mut FileMenu, wb: &Workbench) -> Vec<Command> {
     let mut commands = Vec::new();
     // Clicks inside stay in the menu, so the share link can be selected; actions close it.
     let config = MenuConfig::new().close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
@@ -580,20 +434,6 @@ pub fn startup_scenario() -> Option<Result<Scenario, String>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn scenario_file_names_are_safe() {
-        let mut s = Scenario::default();
-        assert_eq!(scenario_file_name(&s), "default.json");
-        s.name = "sine__rkhs_cube".to_owned();
-        assert_eq!(scenario_file_name(&s), "sine__rkhs_cube.json");
-        s.name = "../../etc/passwd".to_owned();
-        assert_eq!(scenario_file_name(&s), "_.._etc_passwd.json");
-        s.name = " .. ".to_owned();
-        assert_eq!(scenario_file_name(&s), "scenario.json");
-        s.name = "a\0b:c".to_owned();
-        assert_eq!(scenario_file_name(&s), "a_b_c.json");
-    }
 
     #[test]
     fn shorten_counts_characters_not_bytes() {

@@ -1,0 +1,76 @@
+//! Frame-time statistics of the app: medians over the last frames of the CPU time per frame, the
+//! part of it spent stepping the simulations, the interval between frames and the steps taken.
+
+/// Frame-time statistics (medians over the last frames).
+#[derive(Debug, Clone, Default)]
+pub struct FrameStats {
+    frame_ms: Vec<f32>,
+    sim_ms: Vec<f32>,
+    interval_ms: Vec<f32>,
+    steps: Vec<f32>,
+    /// Steps each run took in the last frame.
+    pub last_steps: u64,
+}
+
+impl FrameStats {
+    const WINDOW: usize = 120;
+
+    /// Records one frame.
+    pub fn push(&mut self, frame_ms: Option<f32>, sim_ms: f32, interval_ms: f32, steps: u64) {
+        if let Some(f) = frame_ms {
+            self.frame_ms.push(f);
+        }
+        self.sim_ms.push(sim_ms);
+        self.interval_ms.push(interval_ms);
+        self.steps.push(steps as f32);
+        for v in [
+            &mut self.frame_ms,
+            &mut self.sim_ms,
+            &mut self.interval_ms,
+            &mut self.steps,
+        ] {
+            if v.len() > Self::WINDOW {
+                v.remove(0);
+            }
+        }
+        self.last_steps = steps;
+    }
+
+    fn median(v: &[f32]) -> Option<f32> {
+        let mut s = v.to_vec();
+        s.sort_by(f32::total_cmp);
+        s.get(s.len() / 2).copied()
+    }
+
+    /// Median CPU time of a whole frame [ms] (eframe's measurement).
+    pub fn frame_ms(&self) -> Option<f32> {
+        Self::median(&self.frame_ms)
+    }
+
+    /// Median time spent stepping the simulations per frame [ms].
+    pub fn sim_ms(&self) -> Option<f32> {
+        Self::median(&self.sim_ms)
+    }
+
+    /// Median wall time between frames [ms] (1000 / fps).
+    pub fn interval_ms(&self) -> Option<f32> {
+        Self::median(&self.interval_ms)
+    }
+
+    /// Median fixed steps per run per frame.
+    pub fn steps(&self) -> Option<f32> {
+        Self::median(&self.steps)
+    }
+
+    /// One line for logs and the `--frame-report` output.
+    pub fn summary(&self, runs: usize, speed: f64) -> String {
+        let f = |x: Option<f32>| x.map_or("–".to_owned(), |v| format!("{v:.2}"));
+        format!(
+            "median frame CPU {} ms, frame interval {} ms, simulation {} ms/frame, {} steps/run/frame, {runs} runs at {speed}× real time",
+            f(self.frame_ms()),
+            f(self.interval_ms()),
+            f(self.sim_ms()),
+            f(self.steps()),
+        )
+    }
+}

@@ -1,0 +1,385 @@
+//! The interactive visualiser: one eframe app, native and in the browser (started by the
+//! launchers beside `main.rs`).
+//!
+//! Layout: a top bar ([`top_bar`]: File menu, play/pause, reset, step, speed, time, status, frame
+//! time), the controls on the left, the two 3D views above the linked time plots in the centre,
+//! and the comparison table at the bottom. The app owns a [`Workbench`]; widgets return
+//! [`Command`]s that are applied once per frame, after drawing. The user's settings and cameras
+//! persist through eframe storage (a file natively, `localStorage` in the browser); simulations
+//! are rebuilt, never persisted.
+
+mod frame_stats;
+mod top_bar;
+
+pub use frame_stats::FrameStats;
+
+use crate::egui;
+use crate::sim::StaticDiagnostics;
+use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
+use crate::ui::controls::{ControlsContext, controls_ui};
+use crate::ui::file_menu::{FileMenu, startup_scenario};
+use crate::ui::notice::notice_ui;
+use crate::ui::power_map::{PowerMapState, power_map_window};
+use crate::ui::view3d::{CenterInteraction, ViewCameras, position_view_ui, velocity_view_ui};
+use crate::ui::{metrics_table, plots, theme};
+use crate::workbench::{Command, RunControl, Settings, Workbench};
+use serde::{Deserialize, Serialize};
+use web_time::Instant;
+
+/// The central area's content.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Tab {
+    /// 3D views and time plots of the runs.
+    #[default]
+    Flight,
+    /// Sweeps of the thesis's experiments.
+    Analysis,
+}
+
+/// What survives a restart or a page reload.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Persisted {
+    /// The experiment the user set up.
+    pub settings: Settings,
+    /// Camera of each 3D view.
+    pub cameras: ViewCameras,
+    /// The central tab shown.
+    pub tab: Tab,
+}
+
+/// How the app is asked to start (the native command line; the browser starts with the defaults).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AppOptions {
+    /// Start from the defaults instead of the saved settings.
+    pub fresh: bool,
+    /// Simulation speed [× real time] instead of the saved one.
+    pub speed: Option<f64>,
+    /// Keep the runs flying, print frame statistics after this many seconds and close the window.
+    pub frame_report_after_s: Option<f64>,
+}
+
+/// The eframe application.
+pub struct RkhsMracApp {
+    workbench: Workbench,
+    cameras: ViewCameras,
+    centers: CenterInteraction,
+    /// The focused run's static diagnostics and the generation of the model they describe.
+    diagnostics: Option<(u64, StaticDiagnostics)>,
+    file_menu: FileMenu,
+    tab: Tab,
+    analysis: AnalysisState,
+    power_map: PowerMapState,
+    plots_rect: Option<egui::Rect>,
+    stats: FrameStats,
+    /// `--frame-report S`: print frame statistics after `S` seconds and quit.
+    report_after_s: Option<f64>,
+    started: Instant,
+    last_log: f64,
+    styled: bool,
+}
+
+impl RkhsMracApp {
+    /// Creates the app: installs the 3D renderer when eframe runs on wgpu, restores the persisted
+    /// settings and cameras (unless `options.fresh`), and opens a shared link's scenario.
+    pub fn new(cc: &eframe::CreationContext<'_>, options: &AppOptions) -> Self {
+        if let Some(rs) = cc.wgpu_render_state.as_ref() {
+            crate::render::install(rs);
+        }
+        let persisted: Persisted = cc
+            .storage
+            .filter(|_| !options.fresh)
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+            .unwrap_or_default();
+        let mut app = Self::with_persisted(persisted);
+        // A shared link's scenario takes precedence over the saved one.
+        match startup_scenario() {
+            Some(Ok(scenario)) => app.apply(RunControl::LoadScenario(Box::new(scenario))),
+            Some(Err(e)) => log::warn!("the shared link's scenario is unusable: {e}"),
+            None => {}
+        }
+        if let Some(x) = options.speed {
+            app.apply(RunControl::SetSpeed(x));
+        }
+        if let Some(after_s) = options.frame_report_after_s {
+            // Measure a steady state: keep the runs flying for the whole report window.
+            app.report_after_s = Some(after_s);
+            app.apply(RunControl::SetLoop(true));
+            app.apply(RunControl::SetPlaying(true));
+        }
+        app
+    }
+
+    /// The app from explicit persisted state (tests; a fresh start uses `Persisted::default()`).
+    pub fn with_persisted(persisted: Persisted) -> Self {
+        Self {
+            workbench: Workbench::new(persisted.settings),
+            cameras: persisted.cameras,
+            centers: CenterInteraction::default(),
+            diagnostics: None,
+            file_menu: FileMenu::default(),
+            tab: persisted.tab,
+            analysis: AnalysisState::default(),
+            power_map: PowerMapState::default(),
+            plots_rect: None,
+            stats: FrameStats::default(),
+            report_after_s: None,
+            started: Instant::now(),
+            last_log: 0.0,
+            styled: false,
+        }
+    }
+
+    /// The experiment (read-only; change it with [`RkhsMracApp::apply`]).
+    pub fn workbench(&self) -> &Workbench {
+        &self.workbench
+    }
+
+    /// The 3D cameras.
+    pub fn cameras(&self) -> &ViewCameras {
+        &self.cameras
+    }
+
+    /// Screen position [points] of centre `index` of the focused run in the velocity view, as
+    /// drawn in the last frame.
+    pub fn center_screen_pos(&self, index: usize) -> Option<egui::Pos2> {
+        let rect = self.centers.rect?;
+        let c = self.workbench.focused()?.sim.centers().get(index)?;
+        self.cameras
+            .velocity
+            .project([c.x as f32, c.y as f32, c.z as f32], rect)
+    }
+
+    /// The velocity view's rectangle in the last frame [points].
+    pub fn velocity_view_rect(&self) -> Option<egui::Rect> {
+        self.centers.rect
+    }
+
+    /// The analysis panel's state.
+    pub fn analysis(&self) -> &AnalysisState {
+        &self.analysis
+    }
+
+    /// The central tab shown.
+    pub fn tab(&self) -> Tab {
+        self.tab
+    }
+
+    /// The power-function view's state.
+    pub fn power_map(&self) -> &PowerMapState {
+        &self.power_map
+    }
+
+    /// Frame statistics.
+    pub fn stats(&self) -> &FrameStats {
+        &self.stats
+    }
+
+    /// Applies a command as if a widget had issued it.
+    pub fn apply(&mut self, command: impl Into<Command>) {
+        self.workbench.apply(command);
+    }
+
+    /// What is persisted now.
+    pub fn persisted(&self) -> Persisted {
+        Persisted {
+            settings: self.workbench.settings().clone(),
+            cameras: self.cameras.clone(),
+            tab: self.tab,
+        }
+    }
+
+    /// Recomputes the focused run's static diagnostics when its model changed (a new generation),
+    /// except while a centre is being dragged (each move would recompute the power function over
+    /// 9 621 points).
+    fn refresh_diagnostics(&mut self) {
+        if self.current_diagnostics().is_some() || self.centers.dragging.is_some() {
+            return;
+        }
+        if let Some(run) = self.workbench.focused_mut() {
+            let generation = run.sim.generation();
+            self.diagnostics = Some((generation, run.sim.static_diagnostics().clone()));
+        }
+    }
+
+    /// The focused run's static diagnostics, if they describe its current model.
+    fn current_diagnostics(&self) -> Option<&StaticDiagnostics> {
+        current_diagnostics(&self.workbench, &self.diagnostics)
+    }
+
+    /// Steps the runs for the time since the last frame and keeps the frame statistics.
+    fn advance(&mut self, ui: &egui::Ui, frame: &eframe::Frame) {
+        let (dt, interval) = ui.input(|i| (f64::from(i.stable_dt), i.unstable_dt));
+        let t0 = Instant::now();
+        let steps = self.workbench.advance_frame(dt);
+        let sim_ms = t0.elapsed().as_secs_f32() * 1e3;
+        let cpu_ms = frame.info().cpu_usage.map(|s| s * 1e3);
+        self.stats.push(cpu_ms, sim_ms, interval * 1e3, steps);
+        let s = self.workbench.settings();
+        if (s.playing && (self.workbench.any_running() || s.loop_runs))
+            || self.report_after_s.is_some()
+        {
+            ui.ctx().request_repaint();
+        }
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let summary = || self.stats.summary(self.workbench.runs().len(), s.speed);
+        if elapsed - self.last_log >= 10.0 {
+            self.last_log = elapsed;
+            log::info!("frame stats: {}", summary());
+        }
+        if self.report_after_s.is_some_and(|after| elapsed >= after) {
+            println!("frame report after {elapsed:.1} s: {}", summary());
+            self.report_after_s = None;
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    /// The left panel: the last notice and the controls. Returns whether the notice was dismissed.
+    fn controls_panel(&self, ui: &mut egui::Ui, commands: &mut Vec<Command>) -> bool {
+        let mut dismiss = false;
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    dismiss = notice_ui(ui, self.workbench.notice());
+                    let cx = ControlsContext {
+                        diagnostics: self.current_diagnostics(),
+                    };
+                    commands.extend(controls_ui(ui, self.workbench.settings(), &cx));
+                });
+            });
+        dismiss
+    }
+
+    /// The bottom panel: the comparison table.
+    fn comparison_panel(&self, ui: &mut egui::Ui) {
+        egui::Panel::bottom("comparison")
+            .resizable(true)
+            .default_size(120.0)
+            .show(ui, |ui| {
+                ui.label(egui::RichText::new("Comparison (SPEC §13 metrics, live)").strong());
+                metrics_table::metrics_table_ui(ui, &self.workbench);
+            });
+    }
+
+    /// The central panel: the tabs and the power-function toggle, then the flight view or the
+    /// analysis.
+    fn central_panel(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.selectable_value(&mut self.tab, Tab::Flight, "Flight");
+                ui.selectable_value(&mut self.tab, Tab::Analysis, "Analysis (sweeps)");
+                ui.separator();
+                let label = if self.power_map.open {
+                    "Hide power function"
+                } else {
+                    "Power function P_N"
+                };
+                if ui
+                    .button(label)
+                    .on_hover_text("Heat map of the power function over a plane of velocity space")
+                    .clicked()
+                {
+                    self.power_map.open = !self.power_map.open;
+                }
+            });
+            match self.tab {
+                Tab::Analysis => {
+                    analysis_ui(ui, &mut self.analysis);
+                    self.plots_rect = Some(ui.min_rect());
+                }
+                Tab::Flight => self.flight_ui(ui, commands),
+            }
+        });
+    }
+
+    /// The two 3D views side by side above the time plots.
+    fn flight_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+        let avail = ui.available_size();
+        let view_size = egui::vec2(
+            ((avail.x - ui.spacing().item_spacing.x) / 2.0).max(120.0),
+            (avail.y * 0.5).max(160.0),
+        );
+        ui.horizontal(|ui| {
+            let wb = &self.workbench;
+            position_view_ui(ui, view_size, wb, &mut self.cameras.position);
+            commands.extend(velocity_view_ui(
+                ui,
+                view_size,
+                wb,
+                &mut self.cameras.velocity,
+                &mut self.centers,
+            ));
+        });
+        let plots = egui::ScrollArea::vertical()
+            .id_salt("plots")
+            .show(ui, |ui| plots::time_plots_ui(ui, &self.workbench));
+        // The PNG export crops the window screenshot to this rectangle.
+        self.plots_rect = Some(plots.inner_rect);
+    }
+}
+
+/// The cached diagnostics if they were computed for the focused run's current model (a function
+/// of two fields, so a caller can borrow the others mutably meanwhile).
+fn current_diagnostics<'a>(
+    wb: &Workbench,
+    cached: &'a Option<(u64, StaticDiagnostics)>,
+) -> Option<&'a StaticDiagnostics> {
+    let generation = wb.focused()?.sim.generation();
+    cached
+        .as_ref()
+        .filter(|(g, _)| *g == generation)
+        .map(|(_, d)| d)
+}
+
+impl eframe::App for RkhsMracApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        if !self.styled {
+            // Here rather than in `new` so every way of creating the app (tests too) gets it.
+            theme::apply(ui.ctx());
+            self.styled = true;
+        }
+        self.advance(ui, frame);
+        self.refresh_diagnostics();
+        let mut commands = Vec::new();
+        egui::Panel::top("top_bar").show(ui, |ui| {
+            commands.extend(top_bar::top_bar_ui(
+                ui,
+                &self.workbench,
+                &mut self.file_menu,
+                &self.stats,
+            ));
+        });
+        let dismiss = self.controls_panel(ui, &mut commands);
+        self.comparison_panel(ui);
+        self.central_panel(ui, &mut commands);
+        power_map_window(
+            ui.ctx(),
+            &mut self.power_map,
+            &self.workbench,
+            current_diagnostics(&self.workbench, &self.diagnostics),
+        );
+        if self.analysis.advance(FRAME_BUDGET_S) {
+            ui.ctx().request_repaint();
+        }
+        if dismiss {
+            self.workbench.dismiss_notice();
+        }
+        commands.extend(
+            self.file_menu
+                .poll(ui.ctx(), self.plots_rect, &self.workbench),
+        );
+        for c in commands {
+            self.apply(c);
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+    }
+
+    fn auto_save_interval(&self) -> std::time::Duration {
+        std::time::Duration::from_secs(5)
+    }
+}

@@ -1,0 +1,42 @@
+//! Starts the app in the page's `<canvas id="the_canvas_id">` (the wasm32 build, via trunk); a
+//! failure is shown in the page (`#loading_text`) instead of a blank canvas.
+
+use eframe::wasm_bindgen::JsCast as _;
+use rkhs_mrac::app::{AppOptions, RkhsMracApp};
+
+/// Starts the app; returns at once, the app runs in the browser's event loop.
+pub fn start() {
+    eframe::WebLogger::init(log::LevelFilter::Info).ok();
+    wasm_bindgen_futures::spawn_local(async {
+        let document = web_sys::window().and_then(|w| w.document());
+        let Some(document) = document else { return };
+        let canvas = document
+            .get_element_by_id("the_canvas_id")
+            .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+        let say = |text: &str| {
+            if let Some(loading) = document.get_element_by_id("loading_text") {
+                loading.set_text_content(Some(text));
+            }
+        };
+        let Some(canvas) = canvas else {
+            say("The app failed to start: the page has no <canvas id=\"the_canvas_id\">.");
+            return;
+        };
+        let runner = eframe::WebRunner::new();
+        let result = runner
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(|cc| Ok(Box::new(RkhsMracApp::new(cc, &AppOptions::default())))),
+            )
+            .await;
+        match result {
+            Ok(()) => {
+                if let Some(loading) = document.get_element_by_id("loading_text") {
+                    loading.remove();
+                }
+            }
+            Err(e) => say(&format!("The app failed to start: {e:?}")),
+        }
+    });
+}

@@ -129,7 +129,7 @@ mod demo {
             Axis::Z,
             grid_color,
         );
-        scene.axes([0.0; 3], 1.0, 2.0);
+        scene.axes([0.0; 3], 1.0, 2.0, rkhs_mrac::ui::theme::AXES);
         let mut seed = 0x9E37_79B9_u32;
         let gray = Color32::from_rgba_unmultiplied(120, 200, 255, 40);
         for _ in 0..extra_segments {

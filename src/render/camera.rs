@@ -243,30 +243,30 @@ impl OrbitCamera {
         hit.iter().all(|c| c.is_finite()).then(|| hit.into())
     }
 
-    /// Turns the eye around the target for a pointer drag of `delta_px` [points]: the scene
+    /// Turns the eye around the target for a pointer drag of `delta_pt` [points]: the scene
     /// follows the pointer (drag right → scene turns right; drag down → view from higher up).
-    pub fn orbit(&mut self, delta_px: Vec2) {
-        if !(delta_px.x.is_finite() && delta_px.y.is_finite()) {
+    pub fn orbit(&mut self, delta_pt: Vec2) {
+        if !(delta_pt.x.is_finite() && delta_pt.y.is_finite()) {
             return;
         }
         self.sanitize();
-        let yaw = self.yaw_rad - self.up.yaw_handedness() * delta_px.x * ORBIT_RAD_PER_POINT;
+        let yaw = self.yaw_rad - self.up.yaw_handedness() * delta_pt.x * ORBIT_RAD_PER_POINT;
         self.yaw_rad = yaw.rem_euclid(std::f32::consts::TAU);
-        self.pitch_rad = (self.pitch_rad + delta_px.y * ORBIT_RAD_PER_POINT)
+        self.pitch_rad = (self.pitch_rad + delta_pt.y * ORBIT_RAD_PER_POINT)
             .clamp(-PITCH_LIMIT_RAD, PITCH_LIMIT_RAD);
     }
 
-    /// Moves the target (and with it the eye) for a pointer drag of `delta_px` [points] in `rect`,
+    /// Moves the target (and with it the eye) for a pointer drag of `delta_pt` [points] in `rect`,
     /// so that points at the target's depth stay under the pointer.
-    pub fn pan(&mut self, delta_px: Vec2, rect: Rect) {
-        if !(has_area(rect) && delta_px.x.is_finite() && delta_px.y.is_finite()) {
+    pub fn pan(&mut self, delta_pt: Vec2, rect: Rect) {
+        if !(has_area(rect) && delta_pt.x.is_finite() && delta_pt.y.is_finite()) {
             return;
         }
         self.sanitize();
         let b = self.basis();
         // World units per point at the target's depth: the view's height spans 2·d·tan(fov/2).
         let units_per_point = 2.0 * b.distance * b.tan_half_fov / rect.height();
-        let shift = (-b.right * delta_px.x + b.up * delta_px.y) * units_per_point;
+        let shift = (-b.right * delta_pt.x + b.up * delta_pt.y) * units_per_point;
         self.target = (Vector3::from(self.target) + shift).into();
     }
 

@@ -14,7 +14,8 @@
 //! let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::drag());
 //! camera.handle_input(&response, ui);
 //! let mut scene = Scene::new();
-//! scene.axes([0.0; 3], 1.0, 2.0).point([1.0, 0.0, -1.0], egui::Color32::YELLOW, 8.0);
+//! let rgb = [egui::Color32::RED, egui::Color32::GREEN, egui::Color32::BLUE];
+//! scene.axes([0.0; 3], 1.0, 2.0, rgb).point([1.0, 0.0, -1.0], egui::Color32::YELLOW, 8.0);
 //! render::paint(ui.painter(), rect, egui::Id::unique("position_view"), camera, scene);
 //! # }
 //! ```
@@ -26,7 +27,7 @@ pub mod scene;
 
 pub use camera::{OrbitCamera, UpAxis};
 pub use pipeline::PassConfig;
-pub use scene::{Axis, Point, PointStyle, Rgba, Scene, Segment};
+pub use scene::{Axis, Point, PointStyle, Scene, Segment};
 
 use eframe::egui;
 use eframe::egui_wgpu;
@@ -35,7 +36,7 @@ use callback::{SceneCallback, SceneResources};
 use pipeline::{Pipelines, PointInstance, SegmentInstance};
 
 /// Largest accepted line width or point diameter [points]; larger values are clamped.
-pub const MAX_SIZE_PX: f32 = 256.0;
+pub const MAX_SIZE_PT: f32 = 256.0;
 
 /// Creates the GPU pipelines once and stores them in the renderer's `callback_resources`, for
 /// eframe's default render pass (no MSAA, no depth buffer). Call it from the app's constructor
@@ -91,13 +92,13 @@ pub fn paint(
 /// so translucent polylines are not darker at every vertex.
 fn segment_instances(scene: &Scene) -> Vec<SegmentInstance> {
     let drawable = |s: &Segment| {
-        is_finite3(s.a) && is_finite3(s.b) && s.width_px.is_finite() && s.width_px > 0.0
+        is_finite3(s.a) && is_finite3(s.b) && s.width_pt.is_finite() && s.width_pt > 0.0
     };
     let joined = |first: &Segment, second: &Segment| {
         drawable(first)
             && first.b == second.a
             && first.color == second.color
-            && first.width_px == second.width_px
+            && first.width_pt == second.width_pt
     };
     let segments = &scene.segments;
     segments
@@ -118,7 +119,7 @@ fn segment_instances(scene: &Scene) -> Vec<SegmentInstance> {
                 p0: s.a,
                 p1: s.b,
                 color: s.color.to_array(),
-                width_pt: s.width_px.min(MAX_SIZE_PX),
+                width_pt: s.width_pt.min(MAX_SIZE_PT),
                 caps,
             }
         })
@@ -130,19 +131,19 @@ fn point_instances(scene: &Scene) -> Vec<PointInstance> {
     scene
         .points
         .iter()
-        .filter(|p| is_finite3(p.position) && p.size_px.is_finite() && p.size_px > 0.0)
+        .filter(|p| is_finite3(p.position) && p.size_pt.is_finite() && p.size_pt > 0.0)
         .filter_map(|p| {
             let ring_width_pt = match p.style {
                 PointStyle::Disc => 0.0,
-                PointStyle::Ring { width_px } if width_px.is_finite() && width_px > 0.0 => {
-                    width_px.min(MAX_SIZE_PX)
+                PointStyle::Ring { width_pt } if width_pt.is_finite() && width_pt > 0.0 => {
+                    width_pt.min(MAX_SIZE_PT)
                 }
                 PointStyle::Ring { .. } => return None,
             };
             Some(PointInstance {
                 center: p.position,
                 color: p.color.to_array(),
-                diameter_pt: p.size_px.min(MAX_SIZE_PX),
+                diameter_pt: p.size_pt.min(MAX_SIZE_PT),
                 ring_width_pt,
             })
         })
@@ -174,7 +175,7 @@ mod tests {
         let segments = segment_instances(&scene);
         assert_eq!(segments.len(), 2);
         assert_eq!(segments[0].color, red.to_array());
-        assert_eq!(segments[1].width_pt, MAX_SIZE_PX);
+        assert_eq!(segments[1].width_pt, MAX_SIZE_PT);
         assert_eq!(
             segments[0].caps,
             pipeline::ROUND_START | pipeline::ROUND_END
@@ -182,7 +183,7 @@ mod tests {
         let points = point_instances(&scene);
         assert_eq!(points.len(), 2);
         assert_eq!(points[0].ring_width_pt, 0.0);
-        assert_eq!(points[1].ring_width_pt, scene::RING_WIDTH_PX);
+        assert_eq!(points[1].ring_width_pt, scene::RING_WIDTH_PT);
     }
 
     #[test]
@@ -207,7 +208,7 @@ mod tests {
         let mut output = ctx.run_ui(egui::RawInput::default(), |ui| {
             let rect = egui::Rect::from_min_size(egui::pos2(0.0, 0.0), egui::vec2(100.0, 80.0));
             let mut scene = Scene::new();
-            scene.axes([0.0; 3], 1.0, 1.0);
+            scene.axes([0.0; 3], 1.0, 1.0, [egui::Color32::WHITE; 3]);
             paint(
                 ui.painter(),
                 rect,

@@ -6,6 +6,12 @@
 //! per second directly); sizes are in egui points (logical pixels), so a 1-point line here is as
 //! thick as a 1-point egui stroke at any display scale.
 //!
+//! Colours are egui's [`Color32`] (sRGB-encoded 8-bit channels, premultiplied alpha). The shaders
+//! decode them exactly the way egui-wgpu decodes its own vertex colours (and convert to linear
+//! only when the target format is sRGB, as egui-wgpu does), so a colour looks the same in a 3D
+//! view as in any egui widget, natively and on the web. The renderer chooses no colour itself:
+//! the app's come from its theme.
+//!
 //! Entries with a non-finite coordinate or size are kept here but skipped when drawn, so a NaN in
 //! a simulated trajectory breaks a polyline instead of corrupting the frame.
 
@@ -13,26 +19,10 @@ use std::f32::consts::{FRAC_PI_3, FRAC_PI_6, TAU};
 
 use eframe::egui::Color32;
 
-/// Colour of a scene primitive: egui's [`Color32`], i.e. sRGB-encoded ("gamma") 8-bit channels
-/// with premultiplied alpha.
-///
-/// The shaders decode it exactly the way egui-wgpu decodes its own vertex colours (and convert to
-/// linear only when the target format is sRGB, as egui-wgpu does), so a colour looks the same in a
-/// 3D view as in any egui widget, natively and on the web. Use `Color32::from_rgb`,
-/// `Color32::from_rgba_unmultiplied` or the theme's colours.
-pub type Rgba = Color32;
-
-/// Colour of the x axis drawn by [`Scene::axes`] (red).
-pub const AXIS_X_COLOR: Rgba = Color32::from_rgb(230, 75, 75);
-/// Colour of the y axis drawn by [`Scene::axes`] (green).
-pub const AXIS_Y_COLOR: Rgba = Color32::from_rgb(80, 200, 90);
-/// Colour of the z axis drawn by [`Scene::axes`] (blue).
-pub const AXIS_Z_COLOR: Rgba = Color32::from_rgb(80, 140, 240);
-
 /// Line width of [`Scene::grid`] lines [points].
-pub const GRID_WIDTH_PX: f32 = 1.0;
+pub const GRID_WIDTH_PT: f32 = 1.0;
 /// Width of the outline of a [`Scene::ring_point`] [points].
-pub const RING_WIDTH_PX: f32 = 2.0;
+pub const RING_WIDTH_PT: f32 = 2.0;
 /// Number of straight segments approximating one circle of [`Scene::circle`] and
 /// [`Scene::wire_sphere`]; 48 keeps the chord error below half a pixel for a 400-pixel circle.
 pub const CIRCLE_SEGMENTS: usize = 48;
@@ -86,9 +76,9 @@ pub struct Segment {
     /// Second end point [world units].
     pub b: [f32; 3],
     /// Colour.
-    pub color: Rgba,
+    pub color: Color32,
     /// Width on screen [points]; lines thinner than one physical pixel fade instead of thinning.
-    pub width_px: f32,
+    pub width_pt: f32,
 }
 
 /// How a [`Point`] is filled.
@@ -96,10 +86,10 @@ pub struct Segment {
 pub enum PointStyle {
     /// A filled anti-aliased disc.
     Disc,
-    /// A hollow circle whose outline is `width_px` points wide, inside the point's diameter.
+    /// A hollow circle whose outline is `width_pt` points wide, inside the point's diameter.
     Ring {
         /// Outline width [points].
-        width_px: f32,
+        width_pt: f32,
     },
 }
 
@@ -109,9 +99,9 @@ pub struct Point {
     /// Centre [world units].
     pub position: [f32; 3],
     /// Colour.
-    pub color: Rgba,
+    pub color: Color32,
     /// Outer diameter on screen [points].
-    pub size_px: f32,
+    pub size_pt: f32,
     /// Filled disc or hollow ring.
     pub style: PointStyle,
 }
@@ -152,13 +142,13 @@ impl Scene {
         self
     }
 
-    /// A line segment from `a` to `b` [world units], `width_px` points wide.
-    pub fn line(&mut self, a: [f32; 3], b: [f32; 3], color: Rgba, width_px: f32) -> &mut Self {
+    /// A line segment from `a` to `b` [world units], `width_pt` points wide.
+    pub fn line(&mut self, a: [f32; 3], b: [f32; 3], color: Color32, width_pt: f32) -> &mut Self {
         self.segments.push(Segment {
             a,
             b,
             color,
-            width_px,
+            width_pt,
         });
         self
     }
@@ -168,39 +158,39 @@ impl Scene {
     pub fn polyline(
         &mut self,
         points: impl IntoIterator<Item = [f32; 3]>,
-        color: Rgba,
-        width_px: f32,
+        color: Color32,
+        width_pt: f32,
     ) -> &mut Self {
         let mut previous: Option<[f32; 3]> = None;
         for p in points {
             if let Some(a) = previous {
-                self.line(a, p, color, width_px);
+                self.line(a, p, color, width_pt);
             }
             previous = Some(p);
         }
         self
     }
 
-    /// A filled disc at `p` [world units], `size_px` points in diameter.
-    pub fn point(&mut self, p: [f32; 3], color: Rgba, size_px: f32) -> &mut Self {
+    /// A filled disc at `p` [world units], `size_pt` points in diameter.
+    pub fn point(&mut self, p: [f32; 3], color: Color32, size_pt: f32) -> &mut Self {
         self.points.push(Point {
             position: p,
             color,
-            size_px,
+            size_pt,
             style: PointStyle::Disc,
         });
         self
     }
 
-    /// A hollow ring at `p` [world units], `size_px` points in outer diameter with a
-    /// [`RING_WIDTH_PX`] outline; drawn around a [`Self::point`] it marks the point as selected.
-    pub fn ring_point(&mut self, p: [f32; 3], color: Rgba, size_px: f32) -> &mut Self {
+    /// A hollow ring at `p` [world units], `size_pt` points in outer diameter with a
+    /// [`RING_WIDTH_PT`] outline; drawn around a [`Self::point`] it marks the point as selected.
+    pub fn ring_point(&mut self, p: [f32; 3], color: Color32, size_pt: f32) -> &mut Self {
         self.points.push(Point {
             position: p,
             color,
-            size_px,
+            size_pt,
             style: PointStyle::Ring {
-                width_px: RING_WIDTH_PX,
+                width_pt: RING_WIDTH_PT,
             },
         });
         self
@@ -213,8 +203,8 @@ impl Scene {
         center: [f32; 3],
         normal: Axis,
         radius: f32,
-        color: Rgba,
-        width_px: f32,
+        color: Color32,
+        width_pt: f32,
     ) -> &mut Self {
         let (u, v) = normal.others();
         self.ellipse(
@@ -222,7 +212,7 @@ impl Scene {
             scale(u.unit(), radius),
             scale(v.unit(), radius),
             color,
-            width_px,
+            width_pt,
         )
     }
 
@@ -233,11 +223,11 @@ impl Scene {
         &mut self,
         center: [f32; 3],
         radius: f32,
-        color: Rgba,
-        width_px: f32,
+        color: Color32,
+        width_pt: f32,
     ) -> &mut Self {
         for normal in [Axis::X, Axis::Y, Axis::Z] {
-            self.circle(center, normal, radius, color, width_px);
+            self.circle(center, normal, radius, color, width_pt);
         }
         for latitude_rad in [-FRAC_PI_3, -FRAC_PI_6, FRAC_PI_6, FRAC_PI_3] {
             let ring_radius = radius * latitude_rad.cos();
@@ -246,7 +236,7 @@ impl Scene {
                 center[1],
                 center[2] + radius * latitude_rad.sin(),
             ];
-            self.circle(ring_center, Axis::Z, ring_radius, color, width_px);
+            self.circle(ring_center, Axis::Z, ring_radius, color, width_pt);
         }
         self
     }
@@ -256,8 +246,8 @@ impl Scene {
         &mut self,
         lo: [f32; 3],
         hi: [f32; 3],
-        color: Rgba,
-        width_px: f32,
+        color: Color32,
+        width_pt: f32,
     ) -> &mut Self {
         let corner = |i: usize| {
             [
@@ -270,30 +260,32 @@ impl Scene {
         for i in 0..8_usize {
             for bit in [1_usize, 2, 4] {
                 if i & bit == 0 {
-                    self.line(corner(i), corner(i | bit), color, width_px);
+                    self.line(corner(i), corner(i | bit), color, width_pt);
                 }
             }
         }
         self
     }
 
-    /// Coordinate axes from `origin`, each `length` [world units] long: x red, y green, z blue
-    /// ([`AXIS_X_COLOR`], [`AXIS_Y_COLOR`], [`AXIS_Z_COLOR`]).
-    pub fn axes(&mut self, origin: [f32; 3], length: f32, width_px: f32) -> &mut Self {
-        for (axis, color) in [
-            (Axis::X, AXIS_X_COLOR),
-            (Axis::Y, AXIS_Y_COLOR),
-            (Axis::Z, AXIS_Z_COLOR),
-        ] {
+    /// Coordinate axes from `origin`, each `length` [world units] long, `width_pt` points wide,
+    /// coloured `colors` = `[x, y, z]`.
+    pub fn axes(
+        &mut self,
+        origin: [f32; 3],
+        length: f32,
+        width_pt: f32,
+        colors: [Color32; 3],
+    ) -> &mut Self {
+        for (axis, color) in [Axis::X, Axis::Y, Axis::Z].into_iter().zip(colors) {
             let tip = add(origin, scale(axis.unit(), length));
-            self.line(origin, tip, color, width_px);
+            self.line(origin, tip, color, width_pt);
         }
         self
     }
 
     /// A square grid in the plane through `center` normal to `normal`, covering
     /// `±half_extent` [world units] in both in-plane directions with lines every `step`
-    /// [world units], measured from `center`, [`GRID_WIDTH_PX`] wide. Draws nothing for a
+    /// [world units], measured from `center`, [`GRID_WIDTH_PT`] wide. Draws nothing for a
     /// non-positive or non-finite step or extent; at most [`MAX_GRID_LINES`] lines per direction.
     pub fn grid(
         &mut self,
@@ -301,7 +293,7 @@ impl Scene {
         half_extent: f32,
         step: f32,
         normal: Axis,
-        color: Rgba,
+        color: Color32,
     ) -> &mut Self {
         let valid = |x: f32| x.is_finite() && x > 0.0;
         if !valid(half_extent) || !valid(step) {
@@ -317,7 +309,7 @@ impl Scene {
             let end = add(center, scale(along, half_extent));
             for k in 0..=2 * half_count {
                 let offset = scale(across, (k as f32 - half_count as f32) * step);
-                self.line(add(start, offset), add(end, offset), color, GRID_WIDTH_PX);
+                self.line(add(start, offset), add(end, offset), color, GRID_WIDTH_PT);
             }
         }
         self
@@ -349,14 +341,14 @@ impl Scene {
         center: [f32; 3],
         u: [f32; 3],
         v: [f32; 3],
-        color: Rgba,
-        width_px: f32,
+        color: Color32,
+        width_pt: f32,
     ) -> &mut Self {
         let at = |k: usize| {
             let theta = TAU * k as f32 / CIRCLE_SEGMENTS as f32;
             add(center, add(scale(u, theta.cos()), scale(v, theta.sin())))
         };
-        self.polyline((0..=CIRCLE_SEGMENTS).map(at), color, width_px)
+        self.polyline((0..=CIRCLE_SEGMENTS).map(at), color, width_pt)
     }
 }
 
@@ -375,7 +367,7 @@ mod tests {
 
     use super::*;
 
-    const WHITE: Rgba = Color32::WHITE;
+    const WHITE: Color32 = Color32::WHITE;
 
     fn distance(a: [f32; 3], b: [f32; 3]) -> f32 {
         let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -450,11 +442,13 @@ mod tests {
     }
 
     #[test]
-    fn axes_are_coloured_x_red_y_green_z_blue() {
+    fn axes_take_their_colours_in_x_y_z_order() {
         let mut scene = Scene::new();
-        scene.axes([0.0; 3], 2.0, 1.0);
+        let rgb = [Color32::RED, Color32::GREEN, Color32::BLUE];
+        scene.axes([0.0; 3], 2.0, 1.0, rgb);
         let colors: Vec<_> = scene.segments.iter().map(|s| s.color).collect();
-        assert_eq!(colors, [AXIS_X_COLOR, AXIS_Y_COLOR, AXIS_Z_COLOR]);
+        assert_eq!(colors, rgb);
+        assert_eq!(scene.segments[0].b, [2.0, 0.0, 0.0]);
         assert_eq!(scene.segments[2].b, [0.0, 0.0, 2.0]);
     }
 }

@@ -183,15 +183,6 @@ impl AnalysisState {
     }
 }
 
-fn disturbance_color(kind: DisturbanceKind) -> Color32 {
-    match kind {
-        DisturbanceKind::None => Color32::GRAY,
-        DisturbanceKind::Sine => Color32::from_rgb(60, 150, 240),
-        DisturbanceKind::Triangle => Color32::from_rgb(80, 200, 120),
-        DisturbanceKind::Square => Color32::from_rgb(230, 120, 40),
-    }
-}
-
 /// The plotted series of an experiment's results (finite runs only; diverged ones are counted in
 /// the table).
 pub fn curves(
@@ -214,7 +205,7 @@ pub fn curves(
                         s.disturbance.kind.as_str(),
                         s.outer_loop.dead_zone
                     ),
-                    disturbance_color(s.disturbance.kind).gamma_multiply(
+                    theme::disturbance_color(s.disturbance.kind).gamma_multiply(
                         if s.outer_loop.dead_zone >= 0.1 {
                             1.0
                         } else {

@@ -132,7 +132,7 @@ pub fn error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
         );
         plot.hline(
             HLine::new(format!("d = {d:.3}"), d)
-                .color(Color32::GRAY)
+                .color(theme::THRESHOLD)
                 .width(1.0),
         );
         if let Some(focused) = wb.focused() {
@@ -157,7 +157,7 @@ pub fn rate_error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
     time_plot("rate_error_norm", "‖e_ω‖", "rad/s", height).show(ui, |plot| {
         plot.hline(
             HLine::new(format!("d_rot = {d_rot}"), d_rot)
-                .color(Color32::GRAY)
+                .color(theme::THRESHOLD)
                 .width(1.0),
         );
         for run in wb.runs() {
@@ -176,25 +176,13 @@ pub fn gains_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
         let Some(run) = wb.focused() else { return };
         type Curve = (&'static str, fn(&Sample) -> f64, Color32);
         let curves: [Curve; 7] = [
-            ("K̂x", |s| s.gains.kx, Color32::from_rgb(230, 120, 40)),
-            ("K̂r", |s| s.gains.kr, Color32::from_rgb(240, 200, 60)),
-            ("Θ̂", |s| s.gains.theta, Color32::from_rgb(200, 80, 80)),
-            ("Θ̂_N", |s| s.gains.theta_n, Color32::from_rgb(60, 150, 240)),
-            (
-                "K̂x,rot",
-                |s| s.gains.kx_rot,
-                Color32::from_rgb(150, 220, 150),
-            ),
-            (
-                "K̂r,rot",
-                |s| s.gains.kr_rot,
-                Color32::from_rgb(80, 200, 200),
-            ),
-            (
-                "Θ̂_rot",
-                |s| s.gains.theta_rot,
-                Color32::from_rgb(200, 120, 220),
-            ),
+            ("K̂x", |s| s.gains.kx, theme::gains::KX),
+            ("K̂r", |s| s.gains.kr, theme::gains::KR),
+            ("Θ̂", |s| s.gains.theta, theme::gains::THETA),
+            ("Θ̂_N", |s| s.gains.theta_n, theme::gains::THETA_N),
+            ("K̂x,rot", |s| s.gains.kx_rot, theme::gains::KX_ROT),
+            ("K̂r,rot", |s| s.gains.kr_rot, theme::gains::KR_ROT),
+            ("Θ̂_rot", |s| s.gains.theta_rot, theme::gains::THETA_ROT),
         ];
         for (name, value, color) in curves {
             if name == "Θ̂_N" && !run.kind().is_rkhs() {

@@ -5,7 +5,7 @@
 
 use super::theme;
 use super::view3d::USER_CURVE_SEGMENTS;
-use crate::egui::{self, Color32};
+use crate::egui;
 use crate::sim::StaticDiagnostics;
 use crate::sim::rkhs::diagnostics::PlaneSlice;
 use crate::workbench::Workbench;
@@ -212,7 +212,7 @@ fn power_map_ui(
                     near,
                 )
                 .radius(3.5)
-                .color(Color32::WHITE),
+                .color(theme::MARKER),
             );
         });
     ui.label(

@@ -1,7 +1,7 @@
 //! Colours and visual constants of the app, in one place.
 
 use crate::egui::{self, Color32};
-use crate::sim::ControllerKind;
+use crate::sim::{ControllerKind, DisturbanceKind};
 use crate::workbench::RunSpec;
 
 /// Colour of a controller's curves, trails and table row.
@@ -36,6 +36,57 @@ pub const GRID: Color32 = Color32::from_rgba_premultiplied(90, 90, 90, 120);
 pub const SELECTED: Color32 = Color32::from_rgb(255, 255, 255);
 /// Warning text.
 pub const WARNING: Color32 = Color32::from_rgb(240, 170, 60);
+
+/// The x, y and z axes (red, green, blue) of the 3D views: the world axes, their labels and the
+/// vehicle's body axes.
+pub const AXES: [Color32; 3] = [
+    Color32::from_rgb(230, 75, 75),
+    Color32::from_rgb(80, 200, 90),
+    Color32::from_rgb(80, 140, 240),
+];
+/// Background of a 3D view.
+pub const VIEW_BACKGROUND: Color32 = Color32::from_rgb(18, 20, 24);
+/// A 3D view's title.
+pub const VIEW_TITLE: Color32 = Color32::from_gray(200);
+/// Text over a 3D view: the hovered centre's position and weights.
+pub const VIEW_TEXT: Color32 = Color32::from_gray(220);
+/// A note in a corner of a 3D view (what the colours mean).
+pub const VIEW_NOTE: Color32 = Color32::from_gray(170);
+/// The ring around the focused run's current velocity, and the centres on the power map.
+pub const MARKER: Color32 = Color32::WHITE;
+/// A threshold line in a time plot (the dead-zone widths `d`, `d_rot`).
+pub const THRESHOLD: Color32 = Color32::GRAY;
+
+/// The adaptive gains' curves: `K̂x`, `K̂r`, `Θ̂`, `Θ̂_N`, then the inner loop's `K̂x,rot`, `K̂r,rot`,
+/// `Θ̂_rot`.
+pub mod gains {
+    use super::Color32;
+
+    /// `K̂x`.
+    pub const KX: Color32 = Color32::from_rgb(230, 120, 40);
+    /// `K̂r`.
+    pub const KR: Color32 = Color32::from_rgb(240, 200, 60);
+    /// `Θ̂`.
+    pub const THETA: Color32 = Color32::from_rgb(200, 80, 80);
+    /// `Θ̂_N`.
+    pub const THETA_N: Color32 = Color32::from_rgb(60, 150, 240);
+    /// `K̂x,rot`.
+    pub const KX_ROT: Color32 = Color32::from_rgb(150, 220, 150);
+    /// `K̂r,rot`.
+    pub const KR_ROT: Color32 = Color32::from_rgb(80, 200, 200);
+    /// `Θ̂_rot`.
+    pub const THETA_ROT: Color32 = Color32::from_rgb(200, 120, 220);
+}
+
+/// Colour of a disturbance waveform's curves in the analysis plots.
+pub fn disturbance_color(kind: DisturbanceKind) -> Color32 {
+    match kind {
+        DisturbanceKind::None => Color32::GRAY,
+        DisturbanceKind::Sine => Color32::from_rgb(60, 150, 240),
+        DisturbanceKind::Triangle => Color32::from_rgb(80, 200, 120),
+        DisturbanceKind::Square => Color32::from_rgb(230, 120, 40),
+    }
+}
 
 /// Colour of a centre whose weight magnitude is `fraction` of the largest (viridis-like ramp from
 /// dark blue through teal to yellow).

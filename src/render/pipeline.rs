@@ -103,6 +103,20 @@ pub(crate) struct Pipelines {
     pub bind_group_layout: wgpu::BindGroupLayout,
 }
 
+/// Premultiplied alpha, exactly egui-wgpu's blend state.
+const PREMULTIPLIED_BLEND: wgpu::BlendState = wgpu::BlendState {
+    color: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+        operation: wgpu::BlendOperation::Add,
+    },
+    alpha: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    },
+};
+
 impl Pipelines {
     /// Compiles the shader and builds both pipelines for `target_format` and `pass`.
     pub fn new(
@@ -132,82 +146,21 @@ impl Pipelines {
             bind_group_layouts: &[Some(&bind_group_layout)],
             immediate_size: 0,
         });
-        // Mirror egui-wgpu: decode to linear in the shader only for an sRGB target.
-        let fs_suffix = if target_format.is_srgb() {
-            "linear"
-        } else {
-            "gamma"
+        let stages = Stages {
+            device,
+            module: &module,
+            layout: &layout,
+            target_format,
+            pass,
         };
-        let build =
-            |label: &str, stage: &str, stride: usize, attributes: &[wgpu::VertexAttribute]| {
-                let vs_entry = format!("vs_{stage}");
-                let fs_entry = format!("fs_{stage}_{fs_suffix}");
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some(&vs_entry),
-                        buffers: &[Some(wgpu::VertexBufferLayout {
-                            array_stride: stride as wgpu::BufferAddress,
-                            step_mode: wgpu::VertexStepMode::Instance,
-                            attributes,
-                        })],
-                        compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        topology: wgpu::PrimitiveTopology::TriangleList,
-                        cull_mode: None,
-                        ..wgpu::PrimitiveState::default()
-                    },
-                    depth_stencil: pass.depth_stencil_format.map(|format| {
-                        wgpu::DepthStencilState {
-                            format,
-                            depth_write_enabled: Some(false),
-                            depth_compare: Some(wgpu::CompareFunction::Always),
-                            stencil: wgpu::StencilState::default(),
-                            bias: wgpu::DepthBiasState::default(),
-                        }
-                    }),
-                    multisample: wgpu::MultisampleState {
-                        count: pass.msaa_samples.max(1),
-                        mask: !0,
-                        alpha_to_coverage_enabled: false,
-                    },
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some(&fs_entry),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: target_format,
-                            // Premultiplied alpha, exactly egui-wgpu's blend state.
-                            blend: Some(wgpu::BlendState {
-                                color: wgpu::BlendComponent {
-                                    src_factor: wgpu::BlendFactor::One,
-                                    dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
-                                    operation: wgpu::BlendOperation::Add,
-                                },
-                                alpha: wgpu::BlendComponent {
-                                    src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
-                                    dst_factor: wgpu::BlendFactor::One,
-                                    operation: wgpu::BlendOperation::Add,
-                                },
-                            }),
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                        compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-            };
         Self {
-            segments: build(
+            segments: stages.pipeline(
                 "rkhs_mrac_scene_segments",
                 "segment",
                 size_of::<SegmentInstance>(),
                 &SEGMENT_ATTRIBUTES,
             ),
-            points: build(
+            points: stages.pipeline(
                 "rkhs_mrac_scene_points",
                 "point",
                 size_of::<PointInstance>(),
@@ -215,5 +168,81 @@ impl Pipelines {
             ),
             bind_group_layout,
         }
+    }
+}
+
+/// What both pipelines share: the shader module, the layout, the target and the pass.
+struct Stages<'a> {
+    device: &'a wgpu::Device,
+    module: &'a wgpu::ShaderModule,
+    layout: &'a wgpu::PipelineLayout,
+    target_format: wgpu::TextureFormat,
+    pass: PassConfig,
+}
+
+impl Stages<'_> {
+    /// The pipeline of the shader's `vs_{stage}` / `fs_{stage}_*` entry points, one instance of
+    /// `stride` bytes per primitive.
+    fn pipeline(
+        &self,
+        label: &str,
+        stage: &str,
+        stride: usize,
+        attributes: &[wgpu::VertexAttribute],
+    ) -> wgpu::RenderPipeline {
+        // Mirror egui-wgpu: decode to linear in the shader only for an sRGB target.
+        let decode = if self.target_format.is_srgb() {
+            "linear"
+        } else {
+            "gamma"
+        };
+        let vs_entry = format!("vs_{stage}");
+        let fs_entry = format!("fs_{stage}_{decode}");
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(self.layout),
+                vertex: wgpu::VertexState {
+                    module: self.module,
+                    entry_point: Some(&vs_entry),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: stride as wgpu::BufferAddress,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes,
+                    })],
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    cull_mode: None,
+                    ..wgpu::PrimitiveState::default()
+                },
+                depth_stencil: self.pass.depth_stencil_format.map(|format| {
+                    wgpu::DepthStencilState {
+                        format,
+                        depth_write_enabled: Some(false),
+                        depth_compare: Some(wgpu::CompareFunction::Always),
+                        stencil: wgpu::StencilState::default(),
+                        bias: wgpu::DepthBiasState::default(),
+                    }
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: self.pass.msaa_samples.max(1),
+                    mask: !0,
+                    alpha_to_coverage_enabled: false,
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: self.module,
+                    entry_point: Some(&fs_entry),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: self.target_format,
+                        blend: Some(PREMULTIPLIED_BLEND),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
     }
 }

@@ -266,6 +266,39 @@ fn axis_labels(experiment: Experiment) -> (&'static str, &'static str) {
 
 /// Draws the panel.
 pub fn analysis_ui(ui: &mut egui::Ui, state: &mut AnalysisState) {
+    sweep_controls_ui(ui, state);
+    if let Some(e) = &state.error {
+        ui.colored_label(theme::WARNING, e);
+    }
+    let Some(run) = state.run.as_ref() else {
+        ui.label("Choose an experiment and press Run sweep.");
+        return;
+    };
+    progress_ui(ui, run);
+    let (x_label, y_label) = axis_labels(run.experiment);
+    let curves = curves(run.experiment, run.sweep.results());
+    Plot::new("analysis_plot")
+        .height((ui.available_height() * 0.6).max(200.0))
+        .legend(Legend::default().text_style(egui::TextStyle::Small))
+        .x_axis_label(x_label)
+        .y_axis_label(y_label)
+        .include_y(0.0)
+        .show(ui, |plot| {
+            for (name, color, pts) in curves {
+                plot.line(Line::new(name.clone(), pts.clone()).color(color).width(1.5));
+                plot.points(
+                    Points::new(name, pts)
+                        .color(color)
+                        .radius(3.0)
+                        .shape(MarkerShape::Circle),
+                );
+            }
+        });
+    results_table_ui(ui, run);
+}
+
+/// The experiment, the quick switch and the run/cancel button, with the sweep file it runs.
+fn sweep_controls_ui(ui: &mut egui::Ui, state: &mut AnalysisState) {
     ui.horizontal_wrapped(|ui| {
         egui::ComboBox::from_label("Experiment")
             .selected_text(state.experiment.label())
@@ -289,22 +322,18 @@ pub fn analysis_ui(ui: &mut egui::Ui, state: &mut AnalysisState) {
             state.start();
         }
     });
+    let file = state.experiment.file().0;
     ui.label(
         egui::RichText::new(format!(
-            "Runs sweeps/{} point by point without blocking the UI; CLI: rkhs-mrac sweep sweeps/{}",
-            state.experiment.file().0,
-            state.experiment.file().0
+            "Runs sweeps/{file} point by point without blocking the UI; CLI: rkhs-mrac sweep sweeps/{file}"
         ))
         .small()
         .weak(),
     );
-    if let Some(e) = &state.error {
-        ui.colored_label(theme::WARNING, e);
-    }
-    let Some(run) = state.run.as_ref() else {
-        ui.label("Choose an experiment and press Run sweep.");
-        return;
-    };
+}
+
+/// Points done of all, what runs now, and the time left.
+fn progress_ui(ui: &mut egui::Ui, run: &SweepRun) {
     let p = run.sweep.progress();
     let elapsed = run.started.elapsed().as_secs_f64();
     let eta = if p.fraction() > 0.0 && p.is_running() {
@@ -330,26 +359,6 @@ pub fn analysis_ui(ui: &mut egui::Ui, state: &mut AnalysisState) {
         "{}/{} points — {status}{eta}",
         p.points_done, p.points_total
     )));
-    let (x_label, y_label) = axis_labels(run.experiment);
-    let curves = curves(run.experiment, run.sweep.results());
-    Plot::new("analysis_plot")
-        .height((ui.available_height() * 0.6).max(200.0))
-        .legend(Legend::default().text_style(egui::TextStyle::Small))
-        .x_axis_label(x_label)
-        .y_axis_label(y_label)
-        .include_y(0.0)
-        .show(ui, |plot| {
-            for (name, color, pts) in curves {
-                plot.line(Line::new(name.clone(), pts.clone()).color(color).width(1.5));
-                plot.points(
-                    Points::new(name, pts)
-                        .color(color)
-                        .radius(3.0)
-                        .shape(MarkerShape::Circle),
-                );
-            }
-        });
-    results_table_ui(ui, run);
 }
 
 fn results_table_ui(ui: &mut egui::Ui, run: &SweepRun) {
@@ -372,30 +381,27 @@ fn results_table_ui(ui: &mut egui::Ui, run: &SweepRun) {
                     ui.end_row();
                     for (pt, r) in run.sweep.points().iter().zip(run.sweep.results()) {
                         ui.label(&pt.label);
-                        let rkhs = r.static_diagnostics.rkhs.as_ref();
-                        match r.metrics.finite() {
+                        let finite = r.metrics.finite();
+                        match finite {
                             Some(m) => {
                                 ui.label("yes");
                                 ui.label(format!("{:.5}", m.steady_state_error));
-                                ui.label(rkhs.map_or("—".to_owned(), |d| {
-                                    format!("{:.4}", d.fill_distance)
-                                }));
-                                ui.label(rkhs.map_or("0".to_owned(), |d| d.n_centers.to_string()));
-                                ui.label(
-                                    m.normalized_run_time
-                                        .map_or("—".to_owned(), |n| format!("{n:.2e}")),
-                                );
                             }
                             None => {
                                 ui.colored_label(theme::WARNING, "diverged");
                                 ui.label("—");
-                                ui.label(rkhs.map_or("—".to_owned(), |d| {
-                                    format!("{:.4}", d.fill_distance)
-                                }));
-                                ui.label(rkhs.map_or("0".to_owned(), |d| d.n_centers.to_string()));
-                                ui.label("—");
                             }
                         }
+                        let rkhs = r.static_diagnostics.rkhs.as_ref();
+                        ui.label(
+                            rkhs.map_or("—".to_owned(), |d| format!("{:.4}", d.fill_distance)),
+                        );
+                        ui.label(rkhs.map_or("0".to_owned(), |d| d.n_centers.to_string()));
+                        ui.label(
+                            finite
+                                .and_then(|m| m.normalized_run_time)
+                                .map_or("—".to_owned(), |n| format!("{n:.2e}")),
+                        );
                         ui.end_row();
                     }
                 });

@@ -7,7 +7,7 @@
 use super::{labels, theme};
 use crate::egui;
 use crate::sim::StaticDiagnostics;
-use crate::sim::scenario::{ControllerKind, DisturbanceKind};
+use crate::sim::scenario::{ControllerKind, DisturbanceKind, RkhsConfig};
 use crate::workbench::{Command, Preset, RunControl, RunSpec, ScenarioEdit, Settings};
 
 /// Largest cube lattice offered in the UI (`n³` centres); the core accepts up to 12³.
@@ -183,6 +183,7 @@ fn dead_zone_ui(
     );
 }
 
+/// The kernel's length scale and rate, then the two layouts.
 fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>) {
     ui.heading("Kernel (RKHS)");
     let r = &settings.scenario.rkhs;
@@ -209,6 +210,13 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
         commands.push(ScenarioEdit::KernelGamma(gamma).into());
     }
 
+    cube_ui(ui, r, commands);
+    torus_ui(ui, r, commands);
+}
+
+/// The cube lattice: centres per axis, and the spacing, tied to the extent 0.8 m/s of SPEC §15
+/// unless the user unties it.
+fn cube_ui(ui: &mut egui::Ui, r: &RkhsConfig, commands: &mut Vec<Command>) {
     ui.label(egui::RichText::new("Cube lattice").strong());
     let (mut n, mut spacing) = (r.cube.n_per_axis, r.cube.spacing);
     let n_changed = ui
@@ -253,7 +261,10 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
             .small()
             .weak(),
     );
+}
 
+/// The torus around the user velocity curve: rings, centres per ring, ring radius.
+fn torus_ui(ui: &mut egui::Ui, r: &RkhsConfig, commands: &mut Vec<Command>) {
     ui.label(egui::RichText::new("Torus around the velocity curve").strong());
     let t = &r.torus;
     let (mut rings, mut per_ring, mut radius) = (t.n_rings, t.n_per_ring, t.radius);

@@ -119,21 +119,7 @@ fn power_map_ui(
     wb: &Workbench,
     diagnostics: Option<&StaticDiagnostics>,
 ) {
-    ui.horizontal(|ui| {
-        egui::ComboBox::from_label("Plane")
-            .selected_text(PLANES[state.plane].2)
-            .show_ui(ui, |ui| {
-                for (i, (_, _, label)) in PLANES.iter().enumerate() {
-                    ui.selectable_value(&mut state.plane, i, *label);
-                }
-            });
-        let normal = state.slice().normal();
-        ui.add(
-            egui::Slider::new(&mut state.offset_mps, -0.5..=0.5)
-                .text(format!("{} =", &AXIS_NAMES[normal][..3]))
-                .suffix(" m/s"),
-        );
-    });
+    slice_controls_ui(ui, state);
     match diagnostics.and_then(|d| d.rkhs.as_ref()) {
         Some(r) => ui.label(format!(
             "fill distance h = {:.3} m/s · sup P_N = {:.3} · d0 = {:.3} (d = {:.3})",
@@ -144,12 +130,11 @@ fn power_map_ui(
         )),
         None => ui.label(egui::RichText::new("diagnostics updating…").weak()),
     };
-    let slice = state.slice();
-    let Some(values) = state.values(wb).map(<[f64]>::to_vec) else {
+    let (Some(texture), Some(run)) = (map_texture(ui, state, wb), wb.focused()) else {
         ui.label("The controller in detail has no kernel centres: choose an RKHS controller.");
         return;
     };
-    let Some(run) = wb.focused() else { return };
+    let slice = state.slice();
     let ell = run.sim.length_scale().unwrap_or(0.0);
     let normal = slice.normal();
     let near: Vec<[f64; 2]> = run
@@ -165,22 +150,69 @@ fn power_map_ui(
         .iter()
         .map(|v| [v[slice.u], v[slice.w]])
         .collect();
+    map_plot_ui(ui, &slice, &texture, near, curve);
+    ui.label(
+        egui::RichText::new(
+            "P_N = 0 at a centre, 1 outside every kernel's support (dark → bright). \
+             Drag centres in the velocity view; the map follows.",
+        )
+        .small()
+        .weak(),
+    );
+}
+
+/// The plane and its offset along the third velocity component.
+fn slice_controls_ui(ui: &mut egui::Ui, state: &mut PowerMapState) {
+    ui.horizontal(|ui| {
+        let selected = PLANES.get(state.plane).map_or("", |p| p.2);
+        egui::ComboBox::from_label("Plane")
+            .selected_text(selected)
+            .show_ui(ui, |ui| {
+                for (i, (_, _, label)) in PLANES.iter().enumerate() {
+                    ui.selectable_value(&mut state.plane, i, *label);
+                }
+            });
+        let normal = state.slice().normal();
+        ui.add(
+            egui::Slider::new(&mut state.offset_mps, -0.5..=0.5)
+                .text(format!("{} =", &AXIS_NAMES[normal][..3]))
+                .suffix(" m/s"),
+        );
+    });
+}
+
+/// The map of the focused run as a texture (rebuilt only with the map's values); `None` when the
+/// focused controller has no kernel term.
+fn map_texture(
+    ui: &egui::Ui,
+    state: &mut PowerMapState,
+    wb: &Workbench,
+) -> Option<egui::TextureHandle> {
+    let [nu, nw] = state.slice().cells;
+    let values = state.values(wb)?.to_vec();
+    let texture = state.texture.get_or_insert_with(|| {
+        // Image rows run top to bottom; map row j = 0 is the lowest w.
+        let pixels = (0..nw)
+            .rev()
+            .flat_map(|j| (0..nu).map(move |i| (i, j)))
+            .map(|(i, j)| theme::weight_color(values.get(j * nu + i).map_or(0.0, |&v| v as f32)))
+            .collect();
+        let image = egui::ColorImage::new([nu, nw], pixels);
+        ui.ctx()
+            .load_texture("power_map", image, egui::TextureOptions::NEAREST)
+    });
+    Some(texture.clone())
+}
+
+/// The map with the user velocity curve and the centres within `ℓ` of the plane on top.
+fn map_plot_ui(
+    ui: &mut egui::Ui,
+    slice: &PlaneSlice,
+    texture: &egui::TextureHandle,
+    near: Vec<[f64; 2]>,
+    curve: Vec<[f64; 2]>,
+) {
     let size = (2.0 * HALF_EXTENT_MPS) as f32;
-    let [nu, nw] = slice.cells;
-    let texture = state
-        .texture
-        .get_or_insert_with(|| {
-            // Image rows run top to bottom; map row j = 0 is the lowest w.
-            let pixels = (0..nw)
-                .rev()
-                .flat_map(|j| (0..nu).map(move |i| (i, j)))
-                .map(|(i, j)| theme::weight_color(values[j * nu + i] as f32))
-                .collect();
-            let image = egui::ColorImage::new([nu, nw], pixels);
-            ui.ctx()
-                .load_texture("power_map", image, egui::TextureOptions::NEAREST)
-        })
-        .clone();
     Plot::new("power_map")
         .height(380.0)
         .data_aspect(1.0)
@@ -215,12 +247,4 @@ fn power_map_ui(
                 .color(theme::MARKER),
             );
         });
-    ui.label(
-        egui::RichText::new(
-            "P_N = 0 at a centre, 1 outside every kernel's support (dark → bright). \
-             Drag centres in the velocity view; the map follows.",
-        )
-        .small()
-        .weak(),
-    );
 }

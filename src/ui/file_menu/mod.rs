@@ -365,28 +365,7 @@ pub fn file_menu_ui(ui: &mut egui::Ui, state: &mut FileMenu, wb: &Workbench) -> 
             commands.extend(state.import(ui.ctx()));
         }
         ui.separator();
-        let hover = if HAS_PAGE_ADDRESS {
-            "Put the scenario into this page's address and copy it: opening the link restores it"
-        } else {
-            "Copy the `#s1=…` fragment that encodes the scenario: appended to the web app's \
-             address it opens this scenario (a native window has no address of its own)"
-        };
-        let label = if HAS_PAGE_ADDRESS {
-            "Copy share link"
-        } else {
-            "Copy share link (fragment for the web app)"
-        };
-        if ui.button(label).on_hover_text(hover).clicked() {
-            state.share(ui.ctx(), wb);
-        }
-        if let Some(text) = state.share_text.as_deref() {
-            let mut shown = text;
-            ui.add(
-                egui::TextEdit::singleline(&mut shown)
-                    .desired_width(f32::INFINITY)
-                    .font(egui::TextStyle::Monospace),
-            );
-        }
+        share_ui(ui, state, wb);
         if let Some(status) = &state.status {
             ui.separator();
             ui.label(status_text(ui, &status.text, status.error));
@@ -403,6 +382,32 @@ pub fn file_menu_ui(ui: &mut egui::Ui, state: &mut FileMenu, wb: &Workbench) -> 
         }
     }
     commands
+}
+
+/// The share button and, once pressed, the link to select and copy.
+fn share_ui(ui: &mut egui::Ui, state: &mut FileMenu, wb: &Workbench) {
+    let hover = if HAS_PAGE_ADDRESS {
+        "Put the scenario into this page's address and copy it: opening the link restores it"
+    } else {
+        "Copy the `#s1=…` fragment that encodes the scenario: appended to the web app's \
+         address it opens this scenario (a native window has no address of its own)"
+    };
+    let label = if HAS_PAGE_ADDRESS {
+        "Copy share link"
+    } else {
+        "Copy share link (fragment for the web app)"
+    };
+    if ui.button(label).on_hover_text(hover).clicked() {
+        state.share(ui.ctx(), wb);
+    }
+    if let Some(text) = state.share_text.as_deref() {
+        let mut shown = text;
+        ui.add(
+            egui::TextEdit::singleline(&mut shown)
+                .desired_width(f32::INFINITY)
+                .font(egui::TextStyle::Monospace),
+        );
+    }
 }
 
 fn status_text(ui: &egui::Ui, text: &str, error: bool) -> egui::RichText {

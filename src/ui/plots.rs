@@ -6,7 +6,7 @@ use super::{labels, theme};
 use crate::egui::{self, Color32};
 use crate::sim::sample::Sample;
 use crate::workbench::{Run, Workbench};
-use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, Span};
+use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, PlotUi, Span};
 
 /// Points drawn per curve at most — about a plot's width in pixels (the history holds up to 4096
 /// samples per run; tessellating all of them for ~25 curves costs milliseconds a frame in wasm).
@@ -67,6 +67,17 @@ fn series(run: &Run, value: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
     thinned(run.sim.samples())
         .map(|s| [s.t_s, value(s)])
         .collect()
+}
+
+/// One line per run of `value` over time, named and coloured as the run.
+fn run_lines(plot: &mut PlotUi<'_>, wb: &Workbench, value: fn(&Sample) -> f64) {
+    for run in wb.runs() {
+        plot.line(
+            Line::new(run_name(run), series(run, value))
+                .color(theme::run_color(&run.spec))
+                .width(1.5),
+        );
+    }
 }
 
 /// Intervals `[t_a, t_b]` where `flag` holds, each flagged sample covering the stride before it.
@@ -141,13 +152,7 @@ pub fn error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
                 plot.span(Span::new("", a..=b).fill(theme::ADAPTING));
             }
         }
-        for run in wb.runs() {
-            plot.line(
-                Line::new(run_name(run), series(run, |s| s.e_norm))
-                    .color(theme::run_color(&run.spec))
-                    .width(1.5),
-            );
-        }
+        run_lines(plot, wb, |s| s.e_norm);
     });
 }
 
@@ -160,13 +165,7 @@ pub fn rate_error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
                 .color(theme::THRESHOLD)
                 .width(1.0),
         );
-        for run in wb.runs() {
-            plot.line(
-                Line::new(run_name(run), series(run, |s| s.e_rot_norm))
-                    .color(theme::run_color(&run.spec))
-                    .width(1.5),
-            );
-        }
+        run_lines(plot, wb, |s| s.e_rot_norm);
     });
 }
 

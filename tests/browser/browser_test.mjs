@@ -5,7 +5,7 @@
 // Serves nothing itself: tests/e2e/browser.sh serves dist/ and passes the URL. Steps:
 //  1. open the page at 1280×800, collect console messages and page errors;
 //  2. wait (polling screenshots) until the canvas is non-blank and #loading_text is gone — the app
-//     removes it once started (src/app.rs `start_web`); fail at once on a panic, a page error, the
+//     removes it once started (src/launch_web.rs `start`); fail at once on a panic, a page error, the
 //     page's #panic_area becoming visible, or a start-up error written into #loading_text;
 //  3. move the mouse along the drag path without the button (the control: what changes by itself,
 //     e.g. a running simulation, and by hovering), then drag along the same path, and assert that

@@ -1,7 +1,7 @@
 //! The interactive visualiser: one eframe app, native and in the browser (started by the
 //! launchers beside `main.rs`).
 //!
-//! Layout: a top bar ([`top_bar`]: File menu, play/pause, reset, step, speed, time, status, frame
+//! Layout: a top bar (`top_bar`: File menu, play/pause, reset, step, speed, time, status, frame
 //! time), the controls on the left, the two 3D views above the linked time plots in the centre,
 //! and the comparison table at the bottom. The app owns a [`Workbench`]; widgets return
 //! [`Command`]s that are applied once per frame, after drawing. The user's settings and cameras

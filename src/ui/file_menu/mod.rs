@@ -123,7 +123,7 @@ impl FileMenu {
     }
 
     /// Takes the text of an imported scenario file: a valid scenario becomes
-    /// [`Command::LoadScenario`]; an invalid one changes nothing and leaves its field-path error
+    /// [`RunControl::LoadScenario`]; an invalid one changes nothing and leaves its field-path error
     /// (`rkhs.length_scale: must be > 0, got -1`) in the status line.
     pub fn receive_import(&mut self, source: &str, text: &str) -> Vec<Command> {
         match Scenario::from_json(text) {

@@ -69,7 +69,7 @@ fn controllers_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Com
     ui.label("Fly side by side:");
     ui.horizontal_wrapped(|ui| {
         for spec in offered_runs(settings) {
-            let mut on = settings.compare.iter().any(|s| s.id() == spec.id());
+            let mut on = settings.compare.iter().any(|s| s.has_id(&spec.id()));
             let text = egui::RichText::new(labels::run_label(&spec)).color(theme::run_color(&spec));
             if ui.checkbox(&mut on, text).changed() {
                 commands.push(RunControl::SetCompared(spec, on).into());
@@ -81,7 +81,7 @@ fn controllers_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Com
         .selected_text(settings.focused_spec().map_or("", labels::run_label))
         .show_ui(ui, |ui| {
             for spec in offered_runs(settings) {
-                let selected = spec.id() == settings.focus;
+                let selected = spec.has_id(&settings.focus);
                 if ui
                     .selectable_label(selected, labels::run_label(&spec))
                     .clicked()

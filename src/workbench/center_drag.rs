@@ -19,7 +19,7 @@ impl Workbench {
     /// `rkhs_custom` can be flown again later). Another `rkhs_custom` run, now a duplicate, leaves.
     pub(super) fn move_center(&mut self, index: usize, position: [f64; 3]) {
         let focus = self.settings.focus.clone();
-        let Some(i) = self.runs.iter().position(|r| r.id() == focus) else {
+        let Some(i) = self.runs.iter().position(|r| r.has_id(&focus)) else {
             return;
         };
         let run = &mut self.runs[i];
@@ -50,7 +50,7 @@ impl Workbench {
         let moved = run.id();
         let mut j = 0;
         self.runs.retain(|r| {
-            let keep = j == i || r.id() != moved;
+            let keep = j == i || !r.has_id(&moved);
             j += 1;
             keep
         });

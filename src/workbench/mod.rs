@@ -81,13 +81,13 @@ impl Workbench {
 
     /// The focused run.
     pub fn focused(&self) -> Option<&Run> {
-        self.runs.iter().find(|r| r.id() == self.settings.focus)
+        self.runs.iter().find(|r| r.has_id(&self.settings.focus))
     }
 
     /// Mutable access to the focused run (for cached diagnostics).
     pub fn focused_mut(&mut self) -> Option<&mut Run> {
         let focus = &self.settings.focus;
-        self.runs.iter_mut().find(|r| r.id() == *focus)
+        self.runs.iter_mut().find(|r| r.has_id(focus))
     }
 
     /// The last notice, if any.
@@ -245,7 +245,7 @@ impl Workbench {
     /// Adds the run of `spec` at the others' time, so the comparison stays aligned.
     fn add_compared(&mut self, spec: RunSpec) {
         let id = spec.id();
-        if self.settings.compare.iter().any(|s| s.id() == id) {
+        if self.settings.compare.iter().any(|s| s.has_id(&id)) {
             return;
         }
         match self.fly(spec) {
@@ -265,8 +265,8 @@ impl Workbench {
             self.warn("at least one controller must fly".to_owned());
             return;
         }
-        self.settings.compare.retain(|s| s.id() != *id);
-        self.runs.retain(|r| r.id() != *id);
+        self.settings.compare.retain(|s| !s.has_id(id));
+        self.runs.retain(|r| !r.has_id(id));
         if self.settings.focus == *id
             && let Some(first) = self.settings.compare.first()
         {

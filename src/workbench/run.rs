@@ -53,6 +53,15 @@ impl RunSpec {
         }
     }
 
+    /// Whether this run has the id `id` (without building the id).
+    pub fn has_id(&self, id: &RunId) -> bool {
+        if self.label.is_empty() {
+            id.0 == self.controller.as_str()
+        } else {
+            id.0 == self.label
+        }
+    }
+
     /// This run's scenario: `edited` with the overrides written over it and this controller.
     /// An override that breaks the scenario is refused with the field path it broke.
     pub fn scenario(&self, edited: &Scenario) -> Result<Scenario, ScenarioError> {
@@ -117,6 +126,11 @@ impl Run {
     /// The run's id.
     pub fn id(&self) -> RunId {
         self.spec.id()
+    }
+
+    /// Whether the run has the id `id`.
+    pub fn has_id(&self, id: &RunId) -> bool {
+        self.spec.has_id(id)
     }
 }
 

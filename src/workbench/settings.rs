@@ -92,7 +92,7 @@ impl Settings {
 
     /// The spec of the focused run.
     pub fn focused_spec(&self) -> Option<&RunSpec> {
-        self.compare.iter().find(|s| s.id() == self.focus)
+        self.compare.iter().find(|s| s.has_id(&self.focus))
     }
 
     /// Whether `kind` can fly the edited scenario: every controller but `rkhs_custom`, which

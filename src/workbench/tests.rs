@@ -280,3 +280,22 @@ fn a_preset_keeps_speed_play_and_loop() {
     assert_eq!((s.speed, s.playing, s.loop_runs), (7.0, false, true));
     assert_eq!(s.scenario.outer_loop.dead_zone, presets::TABLE_DEAD_ZONE);
 }
+
+#[test]
+fn a_run_has_the_id_it_builds() {
+    let plain = RunSpec::plain(ControllerKind::Mrac);
+    let labelled = hedged_dead_zone("wide", 0.2);
+    for spec in [&plain, &labelled] {
+        assert!(spec.has_id(&spec.id()), "{spec:?}");
+    }
+    assert!(!plain.has_id(&labelled.id()));
+    assert!(
+        !labelled.has_id(&RunId::of(ControllerKind::RkhsCube)),
+        "a label hides the controller"
+    );
+    assert_eq!(
+        RunId::of(ControllerKind::RkhsTorus).controller(),
+        Some(ControllerKind::RkhsTorus)
+    );
+    assert_eq!(labelled.id().controller(), None);
+}

@@ -232,8 +232,10 @@ mod tests {
                 let s = Scenario::from_json(&text).expect("valid");
                 round_trip(&s);
                 let fragment = encode_fragment(&s).expect("encodes");
+                // The v2 example that combines every extension differs from the defaults in 16
+                // fields: ≈440 characters.
                 assert!(
-                    fragment.len() < 300,
+                    fragment.len() < 600,
                     "{}: {} characters",
                     path.display(),
                     fragment.len()

@@ -87,7 +87,14 @@ fn csv_round_trips_every_history_sample() {
         );
     }
     // Every quantity but the dimensionless ones names its SI unit.
-    let unitless = ["e_norm", "adapt", "adapt_rot"];
+    let unitless = [
+        "e_norm",
+        "adapt",
+        "adapt_rot",
+        "thrust_saturated",
+        "torque_saturated",
+        "n_centers",
+    ];
     for c in RUN_COLUMNS {
         let has_unit = ["_m", "_mps", "_rad", "_radps", "_n", "_nm"]
             .iter()

@@ -10,7 +10,7 @@ use rkhs_mrac::sim::lyapunov;
 use rkhs_mrac::sim::outer_loop::reference_matrix;
 use rkhs_mrac::sim::rkhs::RkhsTerm;
 use rkhs_mrac::sim::rkhs::gram::symmetric_spectrum;
-use rkhs_mrac::sim::rkhs::kernel::{kernel, wendland};
+use rkhs_mrac::sim::rkhs::kernel::{Kernel, kernel, wendland};
 use rkhs_mrac::sim::{Metrics, RunResult, Scenario, Simulation, Status, run};
 
 /// A deterministic pseudo-random sequence in [−1, 1) (no dependency, reproducible).
@@ -54,7 +54,7 @@ fn gram_matrix_is_symmetric_positive_definite() {
         let centers: Vec<Vector3<f64>> = (0..n)
             .map(|_| Vector3::new(lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)) * 0.5)
             .collect();
-        let term = RkhsTerm::new(centers, 0.8).expect("distinct centres");
+        let term = RkhsTerm::new(centers, 0.8, Kernel::default()).expect("distinct centres");
         let k = &term.gram().matrix;
         assert_eq!(k, &k.transpose(), "N={n}: K symmetric");
         let (lo, _) = symmetric_spectrum(k);
@@ -84,6 +84,7 @@ fn kernel_is_zero_outside_its_support() {
             Vector3::new(0.0, 0.9, 0.0),
         ],
         ell,
+        Kernel::default(),
     )
     .expect("distinct");
     let mut seed = 11;
@@ -136,7 +137,7 @@ fn inside_the_dead_zones_every_adaptive_derivative_is_exactly_zero() {
             assert!(
                 *d == 0.0,
                 "{name}: ẋ[{i}] ({}) = {d}",
-                layout::component_name(i)
+                model.layout().component_name(i)
             );
         }
         // The gains still act on the control: μ_ad ≠ 0 unless the controller is the baseline.
@@ -258,6 +259,7 @@ fn power_function_slice_vanishes_at_centres_and_is_one_far_away() {
     let term = RkhsTerm::new(
         vec![Vector3::new(0.05, 0.05, 0.0), Vector3::new(1.0, 1.0, 0.0)],
         0.5,
+        Kernel::default(),
     )
     .expect("distinct");
     let slice = PlaneSlice {
@@ -288,7 +290,7 @@ fn grid_lookup_and_dense_diagnostics_agree_with_the_direct_formulas() {
         center: [0.0; 3],
     });
     for ell in [0.8, 0.32] {
-        let term = RkhsTerm::new(centers.clone(), ell).expect("distinct");
+        let term = RkhsTerm::new(centers.clone(), ell, Kernel::default()).expect("distinct");
         let mut seed = 5;
         let mut worst: f64 = 0.0;
         let mut probes = Vec::new();

@@ -417,7 +417,7 @@ fn check_derivative(file: &str) {
             TOL
         };
         assert_close(
-            &format!("{file} ẋ[{i}] ({})", layout::component_name(i)),
+            &format!("{file} ẋ[{i}] ({})", model.layout().component_name(i)),
             g,
             w,
             tol,
@@ -493,7 +493,7 @@ fn check_rk4(file: &str) {
                 TOL
             };
             assert_close(
-                &format!("{file} x_{k}[{i}] ({})", layout::component_name(i)),
+                &format!("{file} x_{k}[{i}] ({})", sim.layout().component_name(i)),
                 g,
                 w,
                 tol,

@@ -3,16 +3,65 @@
 //!
 //! Samples are kept every `stride` steps. When the buffer is full, every other sample is dropped
 //! and the stride doubles, so memory stays bounded and the samples stay uniform in time over the
-//! whole run. The adaptation flags of a sample say whether adaptation was on at *any* step since
-//! the previous kept sample, so a short burst of adaptation is never lost by the downsampling.
-//! Each sample also keeps the per-centre weight magnitudes `‖row i of Θ̂_N‖`, as many as the
-//! state had centres at that step.
+//! whole run. The adaptation and saturation flags of a sample say whether adaptation was on (a
+//! clamp active) at *any* step since the previous kept sample, so a short burst is never lost by
+//! the downsampling. Each sample also keeps the per-centre weight magnitudes `‖row i of Θ̂_N‖`,
+//! as many as the state had centres at that step (online growth adds centres, SPEC §22).
 
 use super::closed_loop::{Signals, StateLayout};
 use super::sample::Sample;
 
 /// Default number of samples kept.
 pub const DEFAULT_CAPACITY: usize = 4096;
+
+/// Flags of the steps since the last kept sample, OR-ed so that downsampling loses no burst.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+struct PendingFlags {
+    outer_adapting: bool,
+    inner_adapting: bool,
+    thrust_saturated: bool,
+    torque_saturated: bool,
+}
+
+impl PendingFlags {
+    fn of_signals(s: &Signals) -> Self {
+        Self {
+            outer_adapting: s.outer_adapting,
+            inner_adapting: s.inner_adapting,
+            thrust_saturated: s.thrust_saturated,
+            torque_saturated: s.torque_saturated,
+        }
+    }
+
+    fn of_sample(s: &Sample) -> Self {
+        Self {
+            outer_adapting: s.outer_adapting,
+            inner_adapting: s.inner_adapting,
+            thrust_saturated: s.thrust_saturated,
+            torque_saturated: s.torque_saturated,
+        }
+    }
+
+    fn absorb(&mut self, other: Self) {
+        self.outer_adapting |= other.outer_adapting;
+        self.inner_adapting |= other.inner_adapting;
+        self.thrust_saturated |= other.thrust_saturated;
+        self.torque_saturated |= other.torque_saturated;
+    }
+
+    /// `sample` with these flags, which are then cleared.
+    fn stamp(&mut self, sample: &Sample) -> Sample {
+        let stamped = Sample {
+            outer_adapting: self.outer_adapting,
+            inner_adapting: self.inner_adapting,
+            thrust_saturated: self.thrust_saturated,
+            torque_saturated: self.torque_saturated,
+            ..*sample
+        };
+        *self = Self::default();
+        stamped
+    }
+}
 
 /// The downsampled history of one simulation.
 #[derive(Debug, Clone)]
@@ -25,8 +74,7 @@ pub struct History {
     weight_starts: Vec<usize>,
     stride: u64,
     capacity: usize,
-    pending_outer: bool,
-    pending_inner: bool,
+    pending: PendingFlags,
 }
 
 impl History {
@@ -38,8 +86,7 @@ impl History {
             weight_starts: vec![0],
             stride: 1,
             capacity: capacity.max(2),
-            pending_outer: false,
-            pending_inner: false,
+            pending: PendingFlags::default(),
         }
     }
 
@@ -72,51 +119,37 @@ impl History {
     /// Offers step `k` (state `x` laid out as `layout`, signals `s`); it is kept if it falls on
     /// the stride.
     pub fn offer(&mut self, k: u64, x: &[f64], s: &Signals, layout: &StateLayout) {
-        self.pending_outer |= s.outer_adapting;
-        self.pending_inner |= s.inner_adapting;
+        self.pending.absorb(PendingFlags::of_signals(s));
         if !k.is_multiple_of(self.stride) {
             return;
         }
-        self.samples.push(Sample {
-            outer_adapting: self.pending_outer,
-            inner_adapting: self.pending_inner,
-            ..Sample::of(k, x, s, layout)
-        });
+        let sample = self.pending.stamp(&Sample::of(k, x, s, layout));
+        self.samples.push(sample);
         self.weights
             .extend(layout.kernel_weight_norms(x).map(|w| w as f32));
         self.weight_starts.push(self.weights.len());
-        self.pending_outer = false;
-        self.pending_inner = false;
         if self.samples.len() >= self.capacity {
             self.compact();
         }
     }
 
-    /// Drops the samples off the doubled stride; their adaptation flags pass to the next kept one.
+    /// Drops the samples off the doubled stride; their flags pass to the next kept one.
     fn compact(&mut self) {
         let stride = self.stride * 2;
         let mut kept = Vec::with_capacity(self.capacity);
         let mut kept_weights = Vec::with_capacity(self.weights.len() / 2 + 1);
         let mut kept_starts = Vec::with_capacity(self.capacity + 1);
         kept_starts.push(0);
-        let (mut carry_outer, mut carry_inner) = (false, false);
+        let mut carry = PendingFlags::default();
         for (i, s) in self.samples.iter().enumerate() {
-            carry_outer |= s.outer_adapting;
-            carry_inner |= s.inner_adapting;
+            carry.absorb(PendingFlags::of_sample(s));
             if s.step.is_multiple_of(stride) {
-                kept.push(Sample {
-                    outer_adapting: carry_outer,
-                    inner_adapting: carry_inner,
-                    ..*s
-                });
+                kept.push(carry.stamp(s));
                 kept_weights.extend_from_slice(self.center_weights(i));
                 kept_starts.push(kept_weights.len());
-                carry_outer = false;
-                carry_inner = false;
             }
         }
-        self.pending_outer |= carry_outer;
-        self.pending_inner |= carry_inner;
+        self.pending.absorb(carry);
         self.samples = kept;
         self.weights = kept_weights;
         self.weight_starts = kept_starts;

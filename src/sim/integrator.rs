@@ -10,6 +10,9 @@
 //! which are most of the state (79 % at N = 27, 97 % at N = 1000). Such a block costs nothing:
 //! its stage states are `x` itself and it is not updated. The arithmetic on every other block is
 //! that of (11.1), so the result equals dense RK4 with zero derivatives (`x + 0 = x`).
+//!
+//! The state may change length between steps (a kernel centre added online, SPEC §22):
+//! [`Rk4::relayout`] takes the new partition, reusing the buffers' reserved capacity.
 
 use std::ops::Range;
 
@@ -35,16 +38,43 @@ impl Rk4 {
 
     /// Buffers for a state partitioned into contiguous `blocks` (at most 32, covering `0..n`).
     pub fn with_blocks(blocks: Vec<Range<usize>>) -> Self {
+        let n = blocks.last().map_or(0, |b| b.end);
+        Self::with_blocks_and_capacity(blocks, n)
+    }
+
+    /// [`Rk4::with_blocks`] with room for states up to `capacity` long, so that a later
+    /// [`Rk4::relayout`] within it does not allocate.
+    pub fn with_blocks_and_capacity(blocks: Vec<Range<usize>>, capacity: usize) -> Self {
         debug_assert!(blocks.len() <= 32);
         debug_assert!(blocks.windows(2).all(|w| w[0].end == w[1].start));
         let n = blocks.last().map_or(0, |b| b.end);
+        let buffer = || {
+            let mut v = Vec::with_capacity(capacity.max(n));
+            v.resize(n, 0.0);
+            v
+        };
         Self {
             blocks,
-            k: std::array::from_fn(|_| vec![0.0; n]),
+            k: std::array::from_fn(|_| buffer()),
             zero: [0; 4],
-            stage: vec![0.0; n],
+            stage: buffer(),
             stage_is_x: 0,
         }
+    }
+
+    /// Takes a new partition of a state whose length changed between steps: the buffers are
+    /// resized in place and nothing is remembered of the old layout. [`Rk4::prime`] comes next.
+    pub fn relayout(&mut self, blocks: Vec<Range<usize>>) {
+        debug_assert!(blocks.len() <= 32);
+        debug_assert!(blocks.windows(2).all(|w| w[0].end == w[1].start));
+        let n = blocks.last().map_or(0, |b| b.end);
+        for k in &mut self.k {
+            k.resize(n, 0.0);
+        }
+        self.stage.resize(n, 0.0);
+        self.blocks = blocks;
+        self.zero = [0; 4];
+        self.stage_is_x = 0;
     }
 
     fn len(&self) -> usize {

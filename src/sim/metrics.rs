@@ -5,11 +5,14 @@
 //! run's metrics cost no memory and can be read while the run is in progress.
 
 use super::closed_loop::{ClosedLoop, Signals, StateLayout, layout};
+use super::growth::GrowthLog;
 use super::rkhs::diagnostics::{RkhsDiagnostics, VelocityDomain};
 use super::scenario::DiagnosticsConfig;
 use serde::{Deserialize, Serialize};
 
-/// The `metrics` object of a finished, finite run (SPEC §13; field names as there).
+/// The `metrics` object of a finished, finite run (SPEC §13; field names and order as there and in
+/// the v2 reference results: the saturation times in every run, the kernel-term metrics of §22–§23
+/// in RKHS runs, the inner kernel term's with §20 active).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FiniteMetrics {
     /// Always `true`.
@@ -62,6 +65,16 @@ pub struct FiniteMetrics {
     pub final_norm_theta_rot: f64,
     /// `r_K` [m].
     pub final_position: [f64; 3],
+    /// `dt · #{k < K : the thrust clamp is active in F(t_k, x_k)}` [s] (SPEC §21).
+    pub time_thrust_saturated_s: f64,
+    /// `dt · #{k < K : the torque clamp is active in F(t_k, x_k)}` [s] (SPEC §21).
+    pub time_torque_saturated_s: f64,
+    /// The kernel term's metrics (RKHS controllers only).
+    #[serde(flatten)]
+    pub kernel: Option<KernelMetrics>,
+    /// The inner kernel term's metrics (SPEC §20 active only).
+    #[serde(flatten)]
+    pub inner_kernel: Option<InnerKernelMetrics>,
     /// `horizon_s` [s].
     pub simulated_time_s: f64,
     /// `K`.
@@ -72,19 +85,49 @@ pub struct FiniteMetrics {
     pub normalized_run_time: Option<f64>,
 }
 
-/// The `metrics` object of a run that produced a non-finite state (SPEC §11, §13).
+/// The metrics of the outer kernel term (SPEC §13 v2, §22, §23; also with growth off).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KernelMetrics {
+    /// `N` at `t_K`.
+    pub n_centers_final: usize,
+    /// Centres added online.
+    pub centers_added: usize,
+    /// When the last centre was added [s]; `null` if none was.
+    pub last_center_added_at_s: Option<f64>,
+    /// `sqrt(mean_ss ‖F_dist(t_k) − f̂_N(t_k)‖²)` [N] (23.1).
+    pub rms_estimate_error_n: f64,
+}
+
+/// The metrics of the inner kernel term (SPEC §20, §23).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InnerKernelMetrics {
+    /// `N_rot`.
+    pub n_centers_rot: usize,
+    /// `‖Θ̂_N,rot‖_F` at `t_K`.
+    pub final_norm_theta_n_rot: f64,
+    /// `sqrt(mean_ss ‖τ_dist(t_k) − f̂_N,rot(t_k)‖²)` [N·m] (23.2).
+    pub rms_estimate_error_rot_nm: f64,
+}
+
+/// The `metrics` object of a run that produced a non-finite state (SPEC §11, §13; the reason is
+/// this implementation's addition).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DivergedMetrics {
     /// Always `false`.
     pub finite: bool,
     /// `t_k` of the first non-finite sample [s].
     pub nonfinite_at_s: f64,
-    /// Which state component became non-finite, and the largest component the step before.
-    pub nonfinite_reason: String,
+    /// `horizon_s` [s], as in a finite run (§13 defines it so; the run stopped at
+    /// `nonfinite_at_s`).
+    pub simulated_time_s: f64,
+    /// `K`, as in a finite run.
+    pub n_steps: u64,
     /// Wall-clock time of the integration loop [s], measured by the caller.
     pub wall_time_s: Option<f64>,
     /// `wall_time_s / horizon_s`.
     pub normalized_run_time: Option<f64>,
+    /// Which state component became non-finite, and the largest component the step before.
+    pub nonfinite_reason: String,
 }
 
 /// Metrics of a run: finite (all §13 fields) or diverged.
@@ -171,7 +214,9 @@ impl StaticDiagnostics {
         let kernels_equal = match (ma.rkhs(), mb.rkhs()) {
             (None, None) => true,
             (Some(x), Some(y)) => {
-                x.length_scale() == y.length_scale() && x.centers() == y.centers()
+                x.length_scale() == y.length_scale()
+                    && x.kernel() == y.kernel()
+                    && x.centers() == y.centers()
             }
             _ => false,
         };
@@ -200,6 +245,8 @@ pub struct GainNorms {
     pub kr_rot: f64,
     /// `‖Θ̂_rot‖_F`.
     pub theta_rot: f64,
+    /// `‖Θ̂_N,rot‖_F` (0 without the inner kernel term).
+    pub theta_n_rot: f64,
 }
 
 fn frobenius(block: &[f64]) -> f64 {
@@ -218,6 +265,7 @@ impl GainNorms {
             kx_rot: frobenius(&x[KX_ROT]),
             kr_rot: frobenius(&x[KR_ROT]),
             theta_rot: frobenius(&x[THETA_ROT]),
+            theta_n_rot: frobenius(x.get(state_layout.inner_kernel_weights()).unwrap_or(&[])),
         }
     }
 }
@@ -246,6 +294,10 @@ pub struct MetricsAccumulator {
     max_abs_roll: f64,
     max_abs_pitch: f64,
     max_abs_state: f64,
+    thrust_saturated_count: u64,
+    torque_saturated_count: u64,
+    sum_estimate_error2_ss: f64,
+    sum_estimate_error_rot2_ss: f64,
 }
 
 impl MetricsAccumulator {
@@ -273,6 +325,10 @@ impl MetricsAccumulator {
             max_abs_roll: 0.0,
             max_abs_pitch: 0.0,
             max_abs_state: 0.0,
+            thrust_saturated_count: 0,
+            torque_saturated_count: 0,
+            sum_estimate_error2_ss: 0.0,
+            sum_estimate_error_rot2_ss: 0.0,
         }
     }
 
@@ -295,10 +351,14 @@ impl MetricsAccumulator {
             self.sum_e_ss += s.e_norm;
             self.sum_pos2_ss += pos_err2;
             self.sum_e_rot_ss += s.e_rot_norm;
+            self.sum_estimate_error2_ss += (s.f_dist - s.f_hat_n).norm_squared();
+            self.sum_estimate_error_rot2_ss += (s.tau_dist - s.f_hat_n_rot).norm_squared();
         }
         if k < self.n_steps {
             self.dead_zone_count += u64::from(s.e_norm < dead_zone);
             self.dead_zone_rot_count += u64::from(s.e_rot_norm < dead_zone_rot);
+            self.thrust_saturated_count += u64::from(s.thrust_saturated);
+            self.torque_saturated_count += u64::from(s.torque_saturated);
         }
         self.min_thrust = self.min_thrust.min(s.u1);
         self.max_thrust = self.max_thrust.max(s.u1);
@@ -338,11 +398,30 @@ impl MetricsAccumulator {
         self.dt_s * self.dead_zone_rot_count as f64
     }
 
-    /// The §13 metrics of a completed run whose final state is `x_final` (laid out as `layout`).
-    pub fn finish(&self, x_final: &[f64], layout: &StateLayout, horizon_s: f64) -> FiniteMetrics {
+    /// The §13 metrics of a completed run whose final state is `x_final` (laid out as `layout`);
+    /// `growth` is the run's growth record for an RKHS controller (`None` for baseline and MRAC),
+    /// the inner kernel term's metrics come with a layout that has inner centres.
+    pub fn finish(
+        &self,
+        x_final: &[f64],
+        layout: &StateLayout,
+        horizon_s: f64,
+        growth: Option<&GrowthLog>,
+    ) -> FiniteMetrics {
         let n = self.count.max(1) as f64;
         let n_ss = self.count_ss.max(1) as f64;
         let g = GainNorms::of_state(x_final, layout);
+        let kernel = growth.map(|log| KernelMetrics {
+            n_centers_final: layout.n_centers(),
+            centers_added: log.centers_added,
+            last_center_added_at_s: log.last_added_at_s(),
+            rms_estimate_error_n: (self.sum_estimate_error2_ss / n_ss).sqrt(),
+        });
+        let inner_kernel = (layout.n_centers_rot() > 0).then(|| InnerKernelMetrics {
+            n_centers_rot: layout.n_centers_rot(),
+            final_norm_theta_n_rot: g.theta_n_rot,
+            rms_estimate_error_rot_nm: (self.sum_estimate_error_rot2_ss / n_ss).sqrt(),
+        });
         FiniteMetrics {
             finite: true,
             mean_error: self.sum_e / n,
@@ -369,6 +448,10 @@ impl MetricsAccumulator {
             final_norm_kr_rot: g.kr_rot,
             final_norm_theta_rot: g.theta_rot,
             final_position: [x_final[0], x_final[1], x_final[2]],
+            time_thrust_saturated_s: self.dt_s * self.thrust_saturated_count as f64,
+            time_torque_saturated_s: self.dt_s * self.torque_saturated_count as f64,
+            kernel,
+            inner_kernel,
             simulated_time_s: horizon_s,
             n_steps: self.n_steps,
             wall_time_s: None,

@@ -1,13 +1,16 @@
 //! The headless simulation core: plant, disturbances, trajectories, outer and inner loops, the RKHS
-//! term, the closed loop, RK4, metrics and the scenario format of SPEC.md.
+//! terms, actuator bounds, online centre growth, the closed loop, RK4, metrics and the scenario
+//! format of SPEC.md (v1 §1–§18 and the extensions §19–§23).
 //!
 //! Pure and deterministic: no UI or web dependency, no clock, no threads, no file system (the only
 //! process-wide state is the counter behind `Simulation::generation`, which no number depends
 //! on). The app, the CLI, the sweeps ([`sweep`]) and the tests all drive
 //! [`simulation::Simulation`] or [`result::run`].
 
+pub mod actuators;
 pub mod closed_loop;
 pub mod disturbance;
+pub mod growth;
 pub mod history;
 pub mod inner_loop;
 pub mod integrator;

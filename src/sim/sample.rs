@@ -49,6 +49,26 @@ pub struct Sample {
     /// The inner adaptive laws ran (`‖e_ω‖ ≥ d_rot`); in a downsampled history: at some step
     /// since the previous kept sample.
     pub inner_adapting: bool,
+    /// Thrust delivered, `u1_sat` (21.1) [N] (`thrust_n` is the commanded `u1`).
+    pub thrust_applied_n: f64,
+    /// Torque delivered, `τ_sat` (21.2) [N·m] (`torque_nm` is the commanded `τ`).
+    pub torque_applied_nm: Vector3<f64>,
+    /// The thrust clamp was active (SPEC §21); in a downsampled history: at some step since the
+    /// previous kept sample.
+    pub thrust_saturated: bool,
+    /// The torque clamp was active (SPEC §21); in a downsampled history: at some step since the
+    /// previous kept sample.
+    pub torque_saturated: bool,
+    /// The injected force `F_dist` (4.1) [N].
+    pub disturbance_force_n: Vector3<f64>,
+    /// The injected torque `τ_dist` (4.2) [N·m].
+    pub disturbance_torque_nm: Vector3<f64>,
+    /// The force the kernel term has learned, `f̂_N = Θ̂_Nᵀ k(v)` (23.1) [N].
+    pub learned_force_n: Vector3<f64>,
+    /// The torque the inner kernel term has learned, `f̂_N,rot = Θ̂_N,rotᵀ k_rot(ω)` (23.2) [N·m].
+    pub learned_torque_nm: Vector3<f64>,
+    /// Number of kernel centres `N` at this step (it grows with online growth, SPEC §22).
+    pub n_centers: usize,
 }
 
 impl Sample {
@@ -75,6 +95,15 @@ impl Sample {
             gains: GainNorms::of_state(x, layout),
             outer_adapting: s.outer_adapting,
             inner_adapting: s.inner_adapting,
+            thrust_applied_n: s.u1_sat,
+            torque_applied_nm: s.tau_sat,
+            thrust_saturated: s.thrust_saturated,
+            torque_saturated: s.torque_saturated,
+            disturbance_force_n: s.f_dist,
+            disturbance_torque_nm: s.tau_dist,
+            learned_force_n: s.f_hat_n,
+            learned_torque_nm: s.f_hat_n_rot,
+            n_centers: layout.n_centers(),
         }
     }
 }

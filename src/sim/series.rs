@@ -3,7 +3,10 @@
 //! `--series` file and the app's CSV export both use these columns.
 //!
 //! `e_norm` is `‖e‖` of the 6-state error (m and m/s mixed, as in SPEC §6.5); `adapt`, `adapt_rot`
-//! are 1 when the outer/inner adaptation is on; `norm_*` are Frobenius norms of the gains.
+//! are 1 when the outer/inner adaptation is on; `norm_*` are Frobenius norms of the gains. The
+//! SPEC v2 columns follow: the learned disturbance `fhat_n_*` and `fhat_rot_*` of SPEC §23 (with
+//! the unit suffix of this table: `fhat_n_x_n`, `fhat_rot_x_nm`) beside the injected one, the
+//! delivered thrust and torque and the clamp flags of §21, and `n_centers` (§22).
 //! Numbers are written in Rust's shortest round-trip form (they parse back to the same `f64`).
 
 use super::sample::Sample;
@@ -32,6 +35,8 @@ pub enum Unit {
     Flag,
     /// The Frobenius norm of an adaptive gain (its entries carry different units).
     GainNorm,
+    /// A number of things.
+    Count,
 }
 
 impl Unit {
@@ -46,7 +51,7 @@ impl Unit {
             Self::Newton => "N",
             Self::NewtonMeter => "N·m",
             Self::MixedError => "m, m/s",
-            Self::Flag | Self::GainNorm => "",
+            Self::Flag | Self::GainNorm | Self::Count => "",
         }
     }
 }
@@ -211,6 +216,93 @@ pub const RUN_COLUMNS: &[Column] = &[
     }),
     col("norm_theta_rot", GainNorm, "‖Θ̂_rot‖_F", |s| {
         s.gains.theta_rot
+    }),
+    col("fhat_n_x_n", Newton, "learned force f̂_N, x", |s| {
+        s.learned_force_n.x
+    }),
+    col("fhat_n_y_n", Newton, "learned force f̂_N, y", |s| {
+        s.learned_force_n.y
+    }),
+    col("fhat_n_z_n", Newton, "learned force f̂_N, z", |s| {
+        s.learned_force_n.z
+    }),
+    col(
+        "fhat_rot_x_nm",
+        NewtonMeter,
+        "learned torque f̂_N,rot, x",
+        |s| s.learned_torque_nm.x,
+    ),
+    col(
+        "fhat_rot_y_nm",
+        NewtonMeter,
+        "learned torque f̂_N,rot, y",
+        |s| s.learned_torque_nm.y,
+    ),
+    col(
+        "fhat_rot_z_nm",
+        NewtonMeter,
+        "learned torque f̂_N,rot, z",
+        |s| s.learned_torque_nm.z,
+    ),
+    col("f_dist_x_n", Newton, "disturbance force F_dist, x", |s| {
+        s.disturbance_force_n.x
+    }),
+    col("f_dist_y_n", Newton, "disturbance force F_dist, y", |s| {
+        s.disturbance_force_n.y
+    }),
+    col("f_dist_z_n", Newton, "disturbance force F_dist, z", |s| {
+        s.disturbance_force_n.z
+    }),
+    col(
+        "tau_dist_x_nm",
+        NewtonMeter,
+        "disturbance torque τ_dist, x",
+        |s| s.disturbance_torque_nm.x,
+    ),
+    col(
+        "tau_dist_y_nm",
+        NewtonMeter,
+        "disturbance torque τ_dist, y",
+        |s| s.disturbance_torque_nm.y,
+    ),
+    col(
+        "tau_dist_z_nm",
+        NewtonMeter,
+        "disturbance torque τ_dist, z",
+        |s| s.disturbance_torque_nm.z,
+    ),
+    col("thrust_applied_n", Newton, "delivered thrust u1_sat", |s| {
+        s.thrust_applied_n
+    }),
+    col(
+        "tau_applied_x_nm",
+        NewtonMeter,
+        "delivered torque τ_sat, x",
+        |s| s.torque_applied_nm.x,
+    ),
+    col(
+        "tau_applied_y_nm",
+        NewtonMeter,
+        "delivered torque τ_sat, y",
+        |s| s.torque_applied_nm.y,
+    ),
+    col(
+        "tau_applied_z_nm",
+        NewtonMeter,
+        "delivered torque τ_sat, z",
+        |s| s.torque_applied_nm.z,
+    ),
+    col("thrust_saturated", Flag, "thrust clamp active", |s| {
+        f64::from(u8::from(s.thrust_saturated))
+    }),
+    col("torque_saturated", Flag, "torque clamp active", |s| {
+        f64::from(u8::from(s.torque_saturated))
+    }),
+    col("n_centers", Count, "kernel centres N", |s| {
+        s.n_centers as f64
+    }),
+    col("norm_theta_n_rot", GainNorm, "‖Θ̂_N,rot‖_F", |s| {
+        s.gains.theta_n_rot
     }),
 ];
 

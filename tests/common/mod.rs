@@ -39,19 +39,34 @@ pub fn scenario_of(reference: &Value) -> Scenario {
     }
 }
 
-/// All 12 default scenarios, as (file name, scenario).
-pub fn default_scenarios() -> Vec<(String, Scenario)> {
+/// The scenario files of `scenarios/` whose names pass `keep`, sorted, as (file name, scenario).
+fn scenarios_named(keep: impl Fn(&str) -> bool) -> Vec<(String, Scenario)> {
     let mut names: Vec<String> = std::fs::read_dir(root().join("scenarios"))
         .expect("scenarios/ exists")
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".json"))
+        .filter(|n| n.ends_with(".json") && keep(n))
         .collect();
     names.sort();
     names
         .into_iter()
         .map(|n| (n.clone(), scenario(&n)))
         .collect()
+}
+
+/// The 12 default scenarios of SPEC §12 (3 disturbances × baseline / MRAC / RKHS cube / torus),
+/// as (file name, scenario); the v2 examples are [`v2_example_scenarios`].
+pub fn default_scenarios() -> Vec<(String, Scenario)> {
+    let all = scenarios_named(|n| !n.starts_with("v2_"));
+    assert_eq!(all.len(), 12, "scenarios/ holds the 12 default scenarios");
+    all
+}
+
+/// The five SPEC Part II example scenarios (`scenarios/v2_*.json`), as (file name, scenario).
+pub fn v2_example_scenarios() -> Vec<(String, Scenario)> {
+    let all = scenarios_named(|n| n.starts_with("v2_"));
+    assert_eq!(all.len(), 5, "scenarios/ holds the five v2 examples");
+    all
 }
 
 /// A JSON number.

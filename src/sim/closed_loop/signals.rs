@@ -1,4 +1,5 @@
-//! The algebraic signals of one evaluation of `F(t, x)` (SPEC §10.2, the §16 "intermediates").
+//! The algebraic signals of one evaluation of `F(t, x)` (SPEC §10.2, the §16 "intermediates",
+//! v1 and v2).
 
 use nalgebra::{Vector3, Vector6};
 
@@ -59,4 +60,25 @@ pub struct Signals {
     pub inner_adapting: bool,
     /// `m_est g − μ_z` [N] (must stay > 0).
     pub mg_minus_mu_z: f64,
+    /// Thrust the actuators deliver, `u1_sat` (21.1) [N]; `u1` itself when unbounded.
+    pub u1_sat: f64,
+    /// The thrust clamp replaced `u1` (21.1).
+    pub thrust_saturated: bool,
+    /// Torque the actuators deliver, `τ_sat` (21.2) [N·m]; `τ` itself when unbounded.
+    pub tau_sat: Vector3<f64>,
+    /// The torque clamp replaced a component of `τ` (21.2).
+    pub torque_saturated: bool,
+    /// Outer hedge `Δμ = (u1_sat − u1) R(η_d) e3` (21.3) [N]; 0 without hedging or clamp.
+    pub delta_mu: Vector3<f64>,
+    /// Inner hedge `Δτ = τ − τ_sat` (21.4) [N·m]; 0 without hedging or clamp.
+    pub delta_tau: Vector3<f64>,
+    /// The derivative stored for `v_ref`: `v̇_ref − Δμ / m_est` (21.5) [m/s²].
+    pub vdot_ref_hedged: Vector3<f64>,
+    /// The derivative stored for `ω_ref`: `ω̇_ref − Δτ ⊘ I_est` (21.6) [rad/s²].
+    pub omegadot_ref_hedged: Vector3<f64>,
+    /// `f̂_N = Θ̂_Nᵀ k(v)` (23.1) [N], the force the kernel term has learned (0 without it).
+    pub f_hat_n: Vector3<f64>,
+    /// `f̂_N,rot = Θ̂_N,rotᵀ k_rot(ω)` (23.2) [N·m], the torque the inner kernel term has
+    /// learned (0 without it).
+    pub f_hat_n_rot: Vector3<f64>,
 }

@@ -1,6 +1,6 @@
-//! Gram matrix `K[i][j] = 𝔎(ξ_i, ξ_j)` and its inverse (SPEC §7.4).
+//! Gram matrix `K[i][j] = 𝔎(ξ_i, ξ_j)` and its inverse (SPEC §7.4, with any kernel of §19).
 
-use super::kernel::kernel;
+use super::kernel::Kernel;
 use nalgebra::{DMatrix, Vector3};
 use std::fmt;
 
@@ -98,7 +98,11 @@ impl Gram {
     ///
     /// The condition check uses the Cholesky factor's diagonal as a cheap lower bound on `cond₂`
     /// (`(max L_ii / min L_ii)² ≤ cond₂(K)`) so it never costs an eigen-decomposition.
-    pub fn new(centers: &[Vector3<f64>], length_scale: f64) -> Result<Self, GramError> {
+    pub fn new(
+        centers: &[Vector3<f64>],
+        length_scale: f64,
+        kernel: Kernel,
+    ) -> Result<Self, GramError> {
         let n = centers.len();
         if n == 0 {
             return Err(GramError::Empty);
@@ -108,7 +112,9 @@ impl Gram {
         {
             return Err(GramError::Coincident { i, j, distance });
         }
-        let matrix = DMatrix::from_fn(n, n, |i, j| kernel(&centers[i], &centers[j], length_scale));
+        let matrix = DMatrix::from_fn(n, n, |i, j| {
+            kernel.between(&centers[i], &centers[j], length_scale)
+        });
         let chol = matrix
             .clone()
             .cholesky()

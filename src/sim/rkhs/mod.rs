@@ -1,12 +1,19 @@
-//! The non-parametric adaptive term `Θ̂_Nᵀ k(v)` in the RKHS of the Wendland kernel (SPEC §7).
+//! A non-parametric adaptive term `Θ̂ᵀ k(x)` in the RKHS of a kernel (SPEC §7, §19): the outer
+//! loop's term over the velocity `v` (6.7) and the inner loop's over the body rates `ω` (§20) are
+//! two values of [`RkhsTerm`].
 //!
-//! The kernel input is the vehicle velocity `v` (3-D). Because the kernel has compact support, only
-//! the centres within one length scale of `v` contribute: [`RkhsTerm::kernel_vector_sparse`] lists
-//! those ("active") centres and everything downstream multiplies only them. A uniform grid over the
-//! centres ([`grid::CenterGrid`], for `N ≥ 64`) finds the candidates without checking all `N`, so one
-//! evaluation costs `O(n_active)` for `k(v)` and `Θ̂_Nᵀ k(v)`, plus `O(N · n_active)` for
-//! `K⁻¹ k(v)` — only while the dead zone is open.
+//! With a compactly supported kernel (the Wendland functions) only the centres within one length
+//! scale of `x` contribute: [`RkhsTerm::kernel_vector_sparse`] lists those ("active") centres and
+//! everything downstream multiplies only them. A uniform grid over the centres
+//! ([`grid::CenterGrid`], for `N ≥ 64`) finds the candidates without checking all `N`, so one
+//! evaluation costs `O(n_active)` for `k(x)` and `Θ̂ᵀ k(x)`, plus `O(N · n_active)` for
+//! `K⁻¹ k(x)` — only while the dead zone is open. With a global kernel (Gaussian, inverse
+//! multiquadric) every centre is active: there is no grid and no support test (a dense path,
+//! `O(N)` and `O(N²)`).
+//!
+//! Online growth (§22) appends centres with the bordered inverse of [`bordered`].
 
+pub mod bordered;
 pub mod diagnostics;
 pub mod gram;
 pub mod grid;
@@ -15,42 +22,57 @@ pub mod layout;
 
 use gram::{Gram, GramError};
 use grid::CenterGrid;
-use kernel::wendland;
+use kernel::Kernel;
 use nalgebra::{DVector, Vector3};
 
 /// Largest number of centres supported. `K⁻¹` is dense (`N²` doubles: 32 MB at 2000) and its
 /// Cholesky inverse costs `O(N³)` at start-up and after every centre move (≈1 s at 2000 here).
 pub const MAX_CENTERS: usize = 2000;
 
-/// One nonzero entry of `k(v)`: centre index and kernel value.
+/// One entry of `k(v)` that can be nonzero: centre index and kernel value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActiveCenter {
     /// Index `i` of the centre.
     pub index: usize,
-    /// `𝔎(v, ξ_i) > 0`.
+    /// `𝔎(v, ξ_i)` (> 0 for a compactly supported kernel; a global kernel lists every centre).
     pub value: f64,
 }
 
-/// Centres, length scale and Gram inverse of the kernel term.
+/// Centres, length scale, kernel and Gram inverse of a kernel term.
 #[derive(Debug, Clone)]
 pub struct RkhsTerm {
     centers: Vec<Vector3<f64>>,
     length_scale: f64,
+    kernel: Kernel,
     gram: Gram,
+    /// Only for a compactly supported kernel (a global kernel has every centre active).
     grid: Option<CenterGrid>,
 }
 
 impl RkhsTerm {
-    /// Builds `K` and `K⁻¹` for the centres (SPEC §7.4).
-    pub fn new(centers: Vec<Vector3<f64>>, length_scale: f64) -> Result<Self, GramError> {
-        let gram = Gram::new(&centers, length_scale)?;
-        let grid = CenterGrid::new(&centers, length_scale);
+    /// Builds `K` and `K⁻¹` for the centres (SPEC §7.4) with the kernel `W` of §19.
+    pub fn new(
+        centers: Vec<Vector3<f64>>,
+        length_scale: f64,
+        kernel: Kernel,
+    ) -> Result<Self, GramError> {
+        let gram = Gram::new(&centers, length_scale, kernel)?;
+        let grid = Self::grid_for(&centers, length_scale, kernel);
         Ok(Self {
             centers,
             length_scale,
+            kernel,
             gram,
             grid,
         })
+    }
+
+    fn grid_for(centers: &[Vector3<f64>], length_scale: f64, kernel: Kernel) -> Option<CenterGrid> {
+        if kernel.is_compactly_supported() {
+            CenterGrid::new(centers, length_scale)
+        } else {
+            None
+        }
     }
 
     /// Moves centre `index` to `position` [m/s] and rebuilds `K`, `K⁻¹` and the grid (`O(N³)`);
@@ -67,7 +89,7 @@ impl RkhsTerm {
             return Err(GramError::NoSuchCenter { index, n_centers });
         };
         *slot = position;
-        *self = Self::new(centers, self.length_scale)?;
+        *self = Self::new(centers, self.length_scale, self.kernel)?;
         Ok(())
     }
 
@@ -86,9 +108,14 @@ impl RkhsTerm {
         self.centers.is_empty()
     }
 
-    /// Length scale `ℓ` [m/s].
+    /// Length scale `ℓ` (in the units of the kernel input: m/s outside, rad/s inside).
     pub fn length_scale(&self) -> f64 {
         self.length_scale
+    }
+
+    /// The kernel `W` (SPEC §19).
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
     }
 
     /// `K` and `K⁻¹`.
@@ -96,15 +123,32 @@ impl RkhsTerm {
         &self.gram
     }
 
-    /// The nonzero entries of `k(v)` (SPEC eq. 7.3), in centre order, written into `out`.
+    /// The entries of `k(v)` (SPEC eq. 7.3) that can be nonzero, in centre order, written into
+    /// `out`: with a compactly supported kernel the centres within one length scale of `v` (a
+    /// centre at `σ` within rounding of 1 has `W < 1e−60` and may be left out), with a global
+    /// kernel every centre.
     #[inline]
     pub fn kernel_vector_sparse(&self, v: &Vector3<f64>, out: &mut Vec<ActiveCenter>) {
         out.clear();
-        let l2 = self.length_scale * self.length_scale;
+        let kernel = self.kernel;
+        let ell = self.length_scale;
+        if !kernel.is_compactly_supported() {
+            out.extend(
+                self.centers
+                    .iter()
+                    .enumerate()
+                    .map(|(index, c)| ActiveCenter {
+                        index,
+                        value: kernel.value((v - c).norm() / ell),
+                    }),
+            );
+            return;
+        }
+        let l2 = ell * ell;
         let value_at = |c: &Vector3<f64>| {
             let d2 = (v - c).norm_squared();
             if d2 < l2 {
-                wendland(d2.sqrt() / self.length_scale)
+                kernel.value(d2.sqrt() / ell)
             } else {
                 0.0
             }
@@ -129,6 +173,20 @@ impl RkhsTerm {
                 }
             }
         }
+    }
+
+    /// `Θ̂ᵀ k(v)` for the weights `theta` (row-major `N×3`, row `i` = centre `i`) and the active
+    /// entries of `k(v)`: the learned function at `v` (23.1, 23.2).
+    #[inline]
+    pub fn weighted_sum(theta: &[f64], active: &[ActiveCenter]) -> Vector3<f64> {
+        let mut out = Vector3::zeros();
+        for a in active {
+            let row = &theta[3 * a.index..3 * a.index + 3];
+            out.x += row[0] * a.value;
+            out.y += row[1] * a.value;
+            out.z += row[2] * a.value;
+        }
+        out
     }
 
     /// `k(v)` as a dense vector (SPEC eq. 7.3).
@@ -167,16 +225,19 @@ impl RkhsTerm {
     /// Squared power function `P_N(x)² = max(0, 1 − k(x)ᵀ K⁻¹ k(x))` (SPEC eq. 7.10), from the
     /// active centres only.
     pub fn power_function_squared(&self, x: &Vector3<f64>, active: &mut Vec<ActiveCenter>) -> f64 {
-        self.kernel_vector_sparse(x, active);
-        let inv = &self.gram.inverse;
-        let mut quad = 0.0;
-        for a in active.iter() {
-            let mut row = 0.0;
-            for b in active.iter() {
-                row += inv[(a.index, b.index)] * b.value;
-            }
-            quad += a.value * row;
-        }
-        (1.0 - quad).max(0.0)
+        self.schur_complement(x, active).max(0.0)
+    }
+
+    /// Appends a centre with the Gram matrix and inverse of the grown set (see
+    /// [`bordered`]); rebuilds the grid.
+    fn push_center(&mut self, center: Vector3<f64>, gram: Gram) {
+        self.centers.push(center);
+        self.gram = gram;
+        self.grid = Self::grid_for(&self.centers, self.length_scale, self.kernel);
+    }
+
+    /// Room for `additional` more centres without reallocating the centre list.
+    pub fn reserve(&mut self, additional: usize) {
+        self.centers.reserve(additional);
     }
 }

@@ -1,7 +1,7 @@
 //! The `inner_loop` block and its command filters (SPEC §9, §14).
 
-use super::ScenarioError;
 use super::checks::{each_positive, field, non_negative, positive};
+use super::{ControllerKind, InnerRkhsConfig, ScenarioError};
 use serde::{Deserialize, Serialize};
 
 /// Second-order command filter (9.1).
@@ -57,6 +57,8 @@ pub struct InnerLoopConfig {
     pub attitude_filter: FilterConfig,
     /// Filter of `ω_cmd`.
     pub rate_filter: FilterConfig,
+    /// The kernel term over the body rates (SPEC §20; off).
+    pub rkhs: InnerRkhsConfig,
 }
 
 impl Default for InnerLoopConfig {
@@ -73,14 +75,15 @@ impl Default for InnerLoopConfig {
             dead_zone: 0.1,
             attitude_filter: FilterConfig::default(),
             rate_filter: FilterConfig::default(),
+            rkhs: InnerRkhsConfig::default(),
         }
     }
 }
 
 impl InnerLoopConfig {
     /// Inertias, `k_ω` and `Q_rot` > 0, the other gains, rates and the dead zone ≥ 0, both
-    /// filters valid; `at` is the block's path.
-    pub fn validate(&self, at: &str) -> Result<(), ScenarioError> {
+    /// filters and the kernel term (for `controller`) valid; `at` is the block's path.
+    pub fn validate(&self, at: &str, controller: ControllerKind) -> Result<(), ScenarioError> {
         each_positive(
             &field(at, "inertia_estimate_kgm2"),
             &self.inertia_estimate_kgm2,
@@ -95,6 +98,7 @@ impl InnerLoopConfig {
         non_negative(&field(at, "dead_zone"), self.dead_zone)?;
         self.attitude_filter
             .validate(&field(at, "attitude_filter"))?;
-        self.rate_filter.validate(&field(at, "rate_filter"))
+        self.rate_filter.validate(&field(at, "rate_filter"))?;
+        self.rkhs.validate(&field(at, "rkhs"), controller)
     }
 }

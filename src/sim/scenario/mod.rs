@@ -15,25 +15,31 @@
 //! * The outer reference model must be Hurwitz (`kd·kp > ki`), otherwise the Lyapunov matrix of
 //!   (6.9) is not positive definite and the adaptive laws have no meaning.
 
+mod actuators;
 mod checks;
 mod controller;
 mod diagnostics;
 mod disturbance;
 mod error;
+mod growth;
 mod inner_loop;
+mod inner_rkhs;
 mod outer_loop;
 pub mod parse;
 mod plant;
 mod rkhs;
 mod trajectory;
 
+pub use actuators::ActuatorsConfig;
 pub use controller::{ControllerConfig, ControllerKind};
 pub use diagnostics::DiagnosticsConfig;
 pub use disturbance::{
     DisturbanceConfig, DisturbanceKind, SineConfig, SquareConfig, TriangleConfig,
 };
 pub use error::{ScenarioError, TextPosition};
+pub use growth::GrowthConfig;
 pub use inner_loop::{FilterConfig, InnerLoopConfig};
+pub use inner_rkhs::{InnerRkhsConfig, RateCubeConfig};
 pub use outer_loop::OuterLoopConfig;
 pub use plant::PlantConfig;
 pub use rkhs::{CubeConfig, CustomConfig, RkhsConfig, TorusConfig};
@@ -69,8 +75,10 @@ pub struct Scenario {
     pub inner_loop: InnerLoopConfig,
     /// Which controller runs.
     pub controller: ControllerConfig,
-    /// Kernel term parameters (SPEC §7).
+    /// Kernel term parameters (SPEC §7, §19, §22).
     pub rkhs: RkhsConfig,
+    /// Control-output bounds and hedging (SPEC §21).
+    pub actuators: ActuatorsConfig,
     /// Sampling of the velocity domain for the §7.5 diagnostics.
     pub diagnostics: DiagnosticsConfig,
 }
@@ -89,6 +97,7 @@ impl Default for Scenario {
             inner_loop: InnerLoopConfig::default(),
             controller: ControllerConfig::default(),
             rkhs: RkhsConfig::default(),
+            actuators: ActuatorsConfig::default(),
             diagnostics: DiagnosticsConfig::default(),
         }
     }
@@ -129,9 +138,11 @@ impl Scenario {
         self.trajectory.validate("trajectory")?;
         self.disturbance.validate("disturbance")?;
         self.outer_loop.validate("outer_loop")?;
-        self.inner_loop.validate("inner_loop")?;
-        self.rkhs.validate("rkhs")?;
+        let controller = self.controller.kind;
+        self.inner_loop.validate("inner_loop", controller)?;
+        self.rkhs.validate("rkhs", controller, self.n_centers())?;
         self.validate_layout()?;
+        self.actuators.validate("actuators")?;
         self.diagnostics.validate("diagnostics")
     }
 
@@ -200,6 +211,11 @@ impl Scenario {
             }
             ControllerKind::RkhsCustom => r.custom.centers.len(),
         }
+    }
+
+    /// Number of inner-loop kernel centres `N_rot` (0 unless the §20 term is enabled).
+    pub fn n_centers_rot(&self) -> usize {
+        self.inner_loop.rkhs.n_centers()
     }
 
     /// The field path of the block that defines the centres of the selected controller.

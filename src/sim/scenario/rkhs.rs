@@ -1,7 +1,9 @@
-//! The `rkhs` block: kernel parameters and the centre layouts (SPEC §7, §14).
+//! The `rkhs` block: kernel parameters, the centre layouts and online growth (SPEC §7, §14, §19,
+//! §22).
 
-use super::ScenarioError;
 use super::checks::{at_least_one, each_finite, field, non_negative, positive};
+use super::{ControllerKind, GrowthConfig, ScenarioError};
+use crate::sim::rkhs::kernel::Kernel;
 use serde::{Deserialize, Serialize};
 
 /// Kernel term parameters (SPEC §7, §14).
@@ -18,6 +20,10 @@ pub struct RkhsConfig {
     pub torus: TorusConfig,
     /// Free-form centres (§7.3b).
     pub custom: CustomConfig,
+    /// The kernel `W` (SPEC §19; `wendland_3_1`).
+    pub kernel: Kernel,
+    /// Online centre growth (SPEC §22; off).
+    pub growth: GrowthConfig,
 }
 
 impl Default for RkhsConfig {
@@ -28,14 +34,22 @@ impl Default for RkhsConfig {
             cube: CubeConfig::default(),
             torus: TorusConfig::default(),
             custom: CustomConfig::default(),
+            kernel: Kernel::default(),
+            growth: GrowthConfig::default(),
         }
     }
 }
 
 impl RkhsConfig {
-    /// Rate ≥ 0, length scale > 0, every layout well formed (whichever is in use); `at` is the
-    /// block's path. Whether the layout in use has centres at all is the scenario's check.
-    pub fn validate(&self, at: &str) -> Result<(), ScenarioError> {
+    /// Rate ≥ 0, length scale > 0, every layout well formed (whichever is in use), growth within
+    /// its bounds for `controller` starting from `initial_centers`; `at` is the block's path.
+    /// Whether the layout in use has centres at all is the scenario's check.
+    pub fn validate(
+        &self,
+        at: &str,
+        controller: ControllerKind,
+        initial_centers: usize,
+    ) -> Result<(), ScenarioError> {
         non_negative(&field(at, "gamma"), self.gamma)?;
         positive(&field(at, "length_scale"), self.length_scale)?;
         self.cube.validate(&field(at, "cube"))?;
@@ -44,7 +58,8 @@ impl RkhsConfig {
         for (k, centre) in self.custom.centers.iter().enumerate() {
             each_finite(&format!("{centers}[{k}]"), centre)?;
         }
-        Ok(())
+        self.growth
+            .validate(&field(at, "growth"), controller, initial_centers)
     }
 }
 

@@ -5,12 +5,21 @@
 //! The mechanism only refuses what its own rules make invalid: an invalid scenario, a Gram matrix
 //! that would be singular or ill-conditioned (SPEC §7.4). Interaction rules (a wider minimum
 //! distance for a dragged centre, what a drag does to the comparison) are the caller's.
+//!
+//! Centres added online (SPEC §22) are part of the run, like the weights: the scenario in force
+//! keeps describing the layout the run started from (so a result file reproduces the run), and a
+//! live change that leaves that layout as it is keeps the grown centres — with their bordered
+//! `K⁻¹` when the kernel and length scale are unchanged, rebuilt for the new ones otherwise. A
+//! centre move makes the scenario `rkhs_custom` with every current centre, grown ones included;
+//! growth then continues from there.
 
 use super::status::{Applied, ChangeError};
 use super::{History, Simulation};
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::metrics::StaticDiagnostics;
+use crate::sim::rkhs::RkhsTerm;
 use crate::sim::rkhs::gram::COINCIDENT_FRACTION;
+use crate::sim::rkhs::layout::centers;
 use crate::sim::scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
 use nalgebra::Vector3;
 
@@ -44,6 +53,39 @@ impl Prepared {
     pub(super) fn into_parts(self) -> (Scenario, ClosedLoop) {
         (self.scenario, self.model)
     }
+
+    /// The same scenario with the kernel term of a run whose centres have grown beyond the
+    /// layout both scenarios describe (see the module doc), when it can then be applied live
+    /// (same time grid, same inner-loop layout); unchanged otherwise, or if the grown centres
+    /// do not give a usable Gram matrix under the new kernel or length scale.
+    fn with_grown_centers_of(mut self, run: &Simulation) -> Self {
+        let (Some(current), Some(fresh)) = (run.model.rkhs(), self.model.rkhs()) else {
+            return self;
+        };
+        let grown = run.model.n_centers() != run.scenario.n_centers();
+        let live = self.scenario.dt_s == run.scenario.dt_s
+            && self.scenario.n_steps() == run.n_steps
+            && self.model.n_centers_rot() == run.model.n_centers_rot();
+        if !grown || !live || centers(&run.scenario) != centers(&self.scenario) {
+            return self;
+        }
+        let term = if (current.kernel(), current.length_scale())
+            == (fresh.kernel(), fresh.length_scale())
+        {
+            current.clone()
+        } else {
+            match RkhsTerm::new(
+                current.centers().to_vec(),
+                fresh.length_scale(),
+                fresh.kernel(),
+            ) {
+                Ok(term) => term,
+                Err(_) => return self,
+            }
+        };
+        self.model.set_rkhs(term);
+        self
+    }
 }
 
 /// The error for a centre `index` that would lie within `min_separation_mps` of centre `other`
@@ -67,7 +109,7 @@ impl Simulation {
     /// unchanged: the model (Lyapunov matrices, centres, Gram inverse) is rebuilt, the state —
     /// including every centre's weights — is kept. Otherwise nothing changes.
     pub fn apply(&mut self, scenario: Scenario) -> Result<(), ChangeError> {
-        let prepared = Prepared::new(scenario)?;
+        let prepared = Prepared::new(scenario)?.with_grown_centers_of(self);
         if let Some(why) = self.restart_reason(&prepared) {
             return Err(ChangeError::NeedsRestart(why));
         }
@@ -78,6 +120,7 @@ impl Simulation {
     /// Applies a prepared scenario live when the state layout and time grid allow it, and
     /// otherwise restarts the run from `t = 0` with it (keeping whether it records a history).
     pub fn apply_or_restart(&mut self, prepared: Prepared) -> Applied {
+        let prepared = prepared.with_grown_centers_of(self);
         match self.restart_reason(&prepared) {
             None => {
                 self.apply_live(prepared);
@@ -102,11 +145,19 @@ impl Simulation {
         if scenario.dt_s != self.scenario.dt_s || scenario.n_steps() != self.n_steps {
             return Some("the time step or the horizon changed".to_owned());
         }
-        (prepared.model().layout() != self.model.layout()).then(|| {
-            format!(
+        let (now, next) = (self.model.layout(), prepared.model().layout());
+        if now.n_centers() != next.n_centers() {
+            return Some(format!(
                 "the number of centres changes from {} to {}",
-                self.model.n_centers(),
-                prepared.model().n_centers()
+                now.n_centers(),
+                next.n_centers()
+            ));
+        }
+        (now.n_centers_rot() != next.n_centers_rot()).then(|| {
+            format!(
+                "the number of inner-loop centres changes from {} to {}",
+                now.n_centers_rot(),
+                next.n_centers_rot()
             )
         })
     }

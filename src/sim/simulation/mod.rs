@@ -3,13 +3,15 @@
 //!
 //! * [`read_model`] — everything a view needs, so no caller indexes the state or the model;
 //! * [`changes`] — live changes (scenario edits, centre moves) and restarts;
-//! * [`status`] — where a run stands.
+//! * [`status`] — where a run stands;
+//! * [`growth`] — online centre growth between steps (SPEC §22).
 //!
 //! Policy-free: a run records no plotting history unless asked ([`Simulation::with_history`]),
 //! and the rules of interaction (how close a dragged centre may come to another, what a drag does
 //! to the comparison) belong to the caller.
 
 pub mod changes;
+mod growth;
 pub mod read_model;
 pub mod status;
 
@@ -17,7 +19,8 @@ pub use changes::{Prepared, too_close};
 pub use read_model::DeadZones;
 pub use status::{Applied, ChangeError, Status};
 
-use super::closed_loop::{ClosedLoop, Signals, Workspace, layout};
+use super::closed_loop::{ClosedLoop, Signals, Workspace};
+use super::growth::GrowthLog;
 use super::history::History;
 use super::integrator::Rk4;
 use super::metrics::{DivergedMetrics, Metrics, MetricsAccumulator, StaticDiagnostics};
@@ -41,6 +44,7 @@ pub struct Simulation {
     history: Option<History>,
     diagnostics: Option<StaticDiagnostics>,
     generation: u64,
+    growth: GrowthLog,
 }
 
 /// A stamp no other model of this process has had (see [`Simulation::generation`]). A global
@@ -98,10 +102,13 @@ impl Simulation {
         self
     }
 
-    fn start(scenario: Scenario, model: ClosedLoop, step: u64, state: Vec<f64>) -> Self {
+    fn start(scenario: Scenario, model: ClosedLoop, step: u64, mut state: Vec<f64>) -> Self {
         let n_steps = scenario.n_steps();
+        // Room for every centre growth may add (SPEC §22): no allocation per step.
+        let capacity = model.max_state_len();
+        state.reserve(capacity.saturating_sub(state.len()));
         let mut sim = Self {
-            rk4: Rk4::with_blocks(model.blocks()),
+            rk4: Rk4::with_blocks_and_capacity(model.blocks(), capacity),
             workspace: model.workspace(),
             metrics: MetricsAccumulator::new(n_steps, scenario.dt_s),
             history: None,
@@ -109,6 +116,7 @@ impl Simulation {
             status: Status::Running,
             diagnostics: None,
             generation: fresh_generation(),
+            growth: GrowthLog::default(),
             scenario,
             model,
             state,
@@ -188,6 +196,8 @@ impl Simulation {
             };
             return &self.status;
         }
+        // Between steps, on the finite x_{k+1}, before its first stage (SPEC §22.1).
+        self.grow();
         self.prime();
         self.record_sample();
         if self.step >= self.n_steps {
@@ -199,6 +209,7 @@ impl Simulation {
     /// Names the first non-finite component, the largest finite one, and the errors one step
     /// earlier (the signals still describe the last finite state).
     fn divergence_reason(&self, bad: usize) -> String {
+        let layout = self.model.layout();
         let largest = self
             .state
             .iter()
@@ -208,7 +219,7 @@ impl Simulation {
             .map(|(i, v)| {
                 format!(
                     "; largest finite state {} = {v:.3e}",
-                    layout::component_name(i)
+                    layout.component_name(i)
                 )
             })
             .unwrap_or_default();
@@ -216,7 +227,7 @@ impl Simulation {
         format!(
             "state {} became {}{largest}; one step earlier ‖e‖ = {:.3e}, ‖e_ω‖ = {:.3e} rad/s, \
              adaptation outer {} / inner {}",
-            layout::component_name(bad),
+            layout.component_name(bad),
             self.state[bad],
             self.signals.e_norm,
             self.signals.e_rot_norm,
@@ -313,24 +324,30 @@ impl Simulation {
                 &self.state,
                 &self.model.layout(),
                 self.scenario.horizon_s,
+                self.model.rkhs().map(|_| &self.growth),
             ))),
             Status::Diverged { t_s, reason } => Some(Metrics::Diverged(DivergedMetrics {
                 finite: false,
                 nonfinite_at_s: *t_s,
-                nonfinite_reason: reason.clone(),
+                simulated_time_s: self.scenario.horizon_s,
+                n_steps: self.n_steps,
                 wall_time_s: None,
                 normalized_run_time: None,
+                nonfinite_reason: reason.clone(),
             })),
         }
     }
 
-    /// The §13 `static` diagnostics of the current model (computed once, kept until a change
-    /// alters what they depend on).
+    /// The §13 `static` diagnostics (computed once, kept until a change alters what they depend
+    /// on): those of the layout the scenario in force describes — with online growth the layout
+    /// the run started from, not the grown one (SPEC §22).
     pub fn static_diagnostics(&mut self) -> &StaticDiagnostics {
-        let model = &self.model;
-        let config = &self.scenario.diagnostics;
-        self.diagnostics
-            .get_or_insert_with(|| StaticDiagnostics::of_model(model, config))
+        let (model, scenario) = (&self.model, &self.scenario);
+        self.diagnostics.get_or_insert_with(|| {
+            let grown = model.n_centers() != scenario.n_centers();
+            let initial = grown.then(|| ClosedLoop::new(scenario).ok()).flatten();
+            StaticDiagnostics::of_model(initial.as_ref().unwrap_or(model), &scenario.diagnostics)
+        })
     }
 
     /// A new model or layout is in force: a new generation, and the next step's first stage

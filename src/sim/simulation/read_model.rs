@@ -3,10 +3,13 @@
 //! without them noticing, SPEC §10.1).
 
 use super::Simulation;
+use crate::sim::actuators::Actuators;
 use crate::sim::closed_loop::{StateLayout, layout};
 use crate::sim::metrics::GainNorms;
+use crate::sim::rkhs::RkhsTerm;
 use crate::sim::rkhs::diagnostics::PlaneSlice;
 use crate::sim::rkhs::gram::nearest_center;
+use crate::sim::rkhs::kernel::Kernel;
 use crate::sim::sample::Sample;
 use nalgebra::Vector3;
 
@@ -170,6 +173,85 @@ impl Simulation {
         self.model
             .rkhs()
             .map(|term| term.power_function_slice(slice))
+    }
+
+    /// The kernel `W` of the outer term (SPEC §19); `None` without a kernel term.
+    pub fn kernel(&self) -> Option<Kernel> {
+        self.model.rkhs().map(RkhsTerm::kernel)
+    }
+
+    /// The force the kernel term has learned at the velocity `v` [m/s], with the current
+    /// weights: `f̂_N(v) = Θ̂_Nᵀ k(v)` [N] (23.1; at `v = v_k` it is the sample's
+    /// `learned_force_n`); `None` without a kernel term.
+    pub fn learned_force_at(&self, v: &Vector3<f64>) -> Option<Vector3<f64>> {
+        let term = self.model.rkhs()?;
+        let theta = self.state.get(self.layout().kernel_weights())?;
+        let mut active = Vec::new();
+        term.kernel_vector_sparse(v, &mut active);
+        Some(RkhsTerm::weighted_sum(theta, &active))
+    }
+
+    /// [`Simulation::learned_force_at`] at the cell centres of a plane slice of velocity space,
+    /// row by row as [`Simulation::power_function_slice`] [N]; `None` without a kernel term.
+    pub fn learned_force_slice(&self, slice: &PlaneSlice) -> Option<Vec<Vector3<f64>>> {
+        let term = self.model.rkhs()?;
+        let theta = self.state.get(self.layout().kernel_weights())?;
+        let mut active = Vec::new();
+        let [nu, nw] = slice.cells;
+        let mut out = Vec::with_capacity(nu.saturating_mul(nw));
+        for j in 0..nw {
+            for i in 0..nu {
+                term.kernel_vector_sparse(&slice.cell_center(i, j), &mut active);
+                out.push(RkhsTerm::weighted_sum(theta, &active));
+            }
+        }
+        Some(out)
+    }
+
+    /// Inner-loop kernel centres `ζ_i` [rad/s] (SPEC §20; empty unless that term is on).
+    pub fn inner_centers(&self) -> &[Vector3<f64>] {
+        self.model.inner_rkhs().map_or(&[], |r| r.centers())
+    }
+
+    /// Number of inner-loop kernel centres `N_rot`.
+    pub fn n_centers_rot(&self) -> usize {
+        self.model.n_centers_rot()
+    }
+
+    /// Inner kernel length scale `ℓ_rot` [rad/s]; `None` without the inner kernel term.
+    pub fn inner_length_scale(&self) -> Option<f64> {
+        self.model.inner_rkhs().map(RkhsTerm::length_scale)
+    }
+
+    /// `‖row i of Θ̂_N,rot‖` for every inner centre, in centre order.
+    pub fn inner_center_weight_norms(&self) -> Vec<f64> {
+        let layout = self.layout();
+        self.state
+            .get(layout.inner_kernel_weights())
+            .unwrap_or(&[])
+            .chunks_exact(3)
+            .map(|w| (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt())
+            .collect()
+    }
+
+    /// The torque the inner kernel term has learned at the body rates `omega` [rad/s], with the
+    /// current weights: `f̂_N,rot(ω)` [N·m] (23.2); `None` without that term.
+    pub fn learned_torque_at(&self, omega: &Vector3<f64>) -> Option<Vector3<f64>> {
+        let term = self.model.inner_rkhs()?;
+        let theta = self.state.get(self.layout().inner_kernel_weights())?;
+        let mut active = Vec::new();
+        term.kernel_vector_sparse(omega, &mut active);
+        Some(RkhsTerm::weighted_sum(theta, &active))
+    }
+
+    /// The thrust and torque bounds in force and whether hedging is on (SPEC §21).
+    pub fn actuators(&self) -> &Actuators {
+        self.model.actuators()
+    }
+
+    /// Whether centres are added online (SPEC §22).
+    pub fn is_growing(&self) -> bool {
+        self.model.growth().is_some()
     }
 
     /// The current sample: `x_k` with the signals of `F(t_k, x_k)`, as typed quantities.

@@ -5,8 +5,10 @@
 //! `rkhs.cube.n_per_axis`), then [`METRIC_COLUMNS`], then [`STATIC_COLUMNS`]. The names are the
 //! §13 JSON names; 3-vectors are split into `_x`, `_y`, `_z` columns. A cell is empty when the
 //! field does not apply: the metrics of a diverged run other than `finite`, `nonfinite_at_s`,
-//! `nonfinite_reason`, `wall_time_s` and `normalized_run_time`; the `nonfinite_*` cells of a
-//! finite run; the RKHS diagnostics of `baseline` and `mrac`; `min_center_separation` when `N = 1`. Numbers are written with Rust's `{}` (shortest text that
+//! `simulated_time_s`, `n_steps`, `nonfinite_reason`, `wall_time_s` and `normalized_run_time`; the `nonfinite_*` cells of a
+//! finite run; the RKHS diagnostics and kernel-term metrics of `baseline` and `mrac`; the inner
+//! kernel term's metrics without it (SPEC §20); `last_center_added_at_s` when no centre was added;
+//! `min_center_separation` when `N = 1`. Numbers are written with Rust's `{}` (shortest text that
 //! parses back to the same `f64`), booleans as `true`/`false`; a cell holding a comma, quote or
 //! line break is quoted as in RFC 4180.
 
@@ -46,6 +48,15 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "final_position_x",
     "final_position_y",
     "final_position_z",
+    "time_thrust_saturated_s",
+    "time_torque_saturated_s",
+    "n_centers_final",
+    "centers_added",
+    "last_center_added_at_s",
+    "rms_estimate_error_n",
+    "n_centers_rot",
+    "final_norm_theta_n_rot",
+    "rms_estimate_error_rot_nm",
     "simulated_time_s",
     "n_steps",
     "wall_time_s",

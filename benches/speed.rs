@@ -1,12 +1,15 @@
 //! Speed of the simulation core: normalized run time (wall time / simulated time) of the default
-//! `sine__rkhs_cube` scenario and its growth with the number of centres.
+//! `sine__rkhs_cube` scenario, its growth with the number of centres, and each SPEC v2 extension
+//! against the same scenario without it (the global kernels' dense path included).
 //!
 //! Run with `cargo bench --no-default-features --bench speed` (add `-- --quick` for fewer
-//! repetitions). Prints medians over repeated runs; every number in one table comes from the same
-//! process on the same machine, so ratios between rows are meaningful.
+//! repetitions, `-- --v2` for the extension tables only). Prints medians over repeated runs; every
+//! number in one table comes from the same process on the same machine, so ratios between rows are
+//! meaningful.
 
 use rkhs_mrac::sim::history::DEFAULT_CAPACITY;
-use rkhs_mrac::sim::{Scenario, Simulation};
+use rkhs_mrac::sim::rkhs::kernel::Kernel;
+use rkhs_mrac::sim::{ControllerKind, Scenario, Simulation};
 use std::time::Instant;
 
 /// Median wall time [s] of integrating `scenario` (set-up excluded), the median set-up time [s]
@@ -65,10 +68,156 @@ fn mean_active(scenario: &Scenario) -> f64 {
     total as f64 / count.max(1) as f64
 }
 
+/// `name` with a change.
+fn with(name: &str, change: impl FnOnce(&mut Scenario)) -> Scenario {
+    let mut s = load(name);
+    change(&mut s);
+    s
+}
+
+/// The §20.5 setting: sine with a torque arm, inner MRAC gains 0, `d_rot = 0.01`.
+fn torque_disturbance(s: &mut Scenario) {
+    s.disturbance.torque_arm_m = [0.01, 0.02, 0.03];
+    s.inner_loop.gamma_x = 0.0;
+    s.inner_loop.gamma_r = 0.0;
+    s.inner_loop.gamma_theta = 0.0;
+    s.inner_loop.dead_zone = 0.01;
+}
+
+/// The §21.7 bounds: thrust [9.7, 10.4] N, torque [0.05, 0.05, 0.01] N·m.
+fn bounded(s: &mut Scenario, hedging: bool) {
+    s.actuators.thrust_min_n = Some(9.7);
+    s.actuators.thrust_max_n = Some(10.4);
+    s.actuators.torque_max_nm = [Some(0.05), Some(0.05), Some(0.01)];
+    s.actuators.hedging = hedging;
+}
+
+/// One row per extension: its scenario, the same without it, and the ratio of their
+/// normalized run times.
+fn extension_rows(reps: usize) {
+    println!();
+    println!("SPEC v2 extensions, 40 s, against the same scenario without the extension");
+    println!(
+        "{:<52} {:>12} {:>12} {:>7} {:>10}",
+        "extension (scenario)", "normalized", "without", "ratio", "N final"
+    );
+    let d005 = |s: &mut Scenario| s.outer_loop.dead_zone = 0.05;
+    let mut rows: Vec<(String, Scenario, Scenario)> = Vec::new();
+    for kernel in &Kernel::ALL[1..] {
+        rows.push((
+            format!("kernel {} (sine, rkhs_cube, d = 0.05)", kernel.as_str()),
+            with("sine__rkhs_cube.json", |s| {
+                d005(s);
+                s.rkhs.kernel = *kernel;
+            }),
+            with("sine__rkhs_cube.json", d005),
+        ));
+    }
+    rows.push((
+        "inner RKHS (sine + torque arm, mrac, d_rot = 0.01)".to_owned(),
+        with("sine__mrac.json", |s| {
+            torque_disturbance(s);
+            s.inner_loop.rkhs.enabled = true;
+        }),
+        with("sine__mrac.json", torque_disturbance),
+    ));
+    for hedging in [true, false] {
+        rows.push((
+            format!("bounds §21.7, hedging {hedging} (sine, mrac)"),
+            with("sine__mrac.json", |s| bounded(s, hedging)),
+            load("sine__mrac.json"),
+        ));
+    }
+    rows.push((
+        "growth from the cube (sine, rkhs_cube, d = 0.2)".to_owned(),
+        with("sine__rkhs_cube.json", |s| s.rkhs.growth.enabled = true),
+        load("sine__rkhs_cube.json"),
+    ));
+    rows.push((
+        "growth from one centre (v2_growth__sine, d = 0.05)".to_owned(),
+        load("v2_growth__sine.json"),
+        with("v2_growth__sine.json", |s| s.rkhs.growth.enabled = false),
+    ));
+    for (what, on, off) in rows {
+        let (wall_on, _, status) = time_run(&on, reps, false);
+        let (wall_off, _, _) = time_run(&off, reps, false);
+        let mut sim = Simulation::new(on.clone()).expect("valid");
+        sim.run_to_end();
+        println!(
+            "{:<52} {:>12.3e} {:>12.3e} {:>7.2} {:>10}{}",
+            what,
+            wall_on / on.horizon_s,
+            wall_off / off.horizon_s,
+            wall_on / wall_off,
+            sim.n_centers(),
+            if status == "finished" {
+                String::new()
+            } else {
+                format!("  ({status})")
+            }
+        );
+    }
+}
+
+/// The global kernels' dense path (every centre active, no grid) against Wendland ψ₃,₁ on cubes
+/// of growing size at ℓ = 2 × spacing, with the dead zone open most of the time (d = 0.02).
+fn dense_path_rows(reps: usize) {
+    println!();
+    println!("dense path: cube n³ at extent 0.8, ℓ = 2 × spacing, sine, d = 0.02, 10 s");
+    println!(
+        "{:>5} {:<22} {:>9} {:>12} {:>12}",
+        "N", "kernel", "n_active", "normalized", "norm. / N"
+    );
+    for n in [3u32, 5, 7] {
+        for kernel in [
+            Kernel::Wendland31,
+            Kernel::Gaussian,
+            Kernel::InverseMultiquadric,
+        ] {
+            let s = with("sine__rkhs_cube.json", |s| {
+                s.controller.kind = ControllerKind::RkhsCube;
+                s.rkhs.cube.n_per_axis = n;
+                s.rkhs.cube.spacing = 0.8 / f64::from(n - 1);
+                s.rkhs.length_scale = 2.0 * s.rkhs.cube.spacing;
+                s.rkhs.kernel = kernel;
+                s.outer_loop.dead_zone = 0.02;
+                s.horizon_s = 10.0;
+            });
+            let big_n = f64::from(n).powi(3);
+            if let Err(e) = Simulation::new(s.clone()) {
+                println!("{big_n:>5} {:<22} refused: {e}", kernel.as_str());
+                continue;
+            }
+            let active = mean_active(&s);
+            let (wall, _, status) = time_run(&s, reps, false);
+            let norm = wall / s.horizon_s;
+            println!(
+                "{:>5} {:<22} {:>9.1} {:>12.3e} {:>12.3e}{}",
+                big_n,
+                kernel.as_str(),
+                active,
+                norm,
+                norm / big_n,
+                if status == "finished" {
+                    String::new()
+                } else {
+                    format!("  ({status})")
+                }
+            );
+        }
+    }
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
+    let only_v2 = std::env::args().any(|a| a == "--v2");
     let reps = if quick { 3 } else { 7 };
     println!("rkhs-mrac core speed — medians of {reps} runs, one core, release build");
+    if only_v2 {
+        extension_rows(reps);
+        dense_path_rows(reps);
+        return;
+    }
     println!();
     println!(
         "{:<34} {:>10} {:>12} {:>12}",
@@ -143,4 +292,6 @@ fn main() {
             }
         }
     }
+    extension_rows(reps);
+    dense_path_rows(reps);
 }

@@ -1,7 +1,8 @@
 //! The 12 default scenarios (3 disturbances × baseline/MRAC/RKHS-cube/RKHS-torus) fly their 40 s:
 //! every state finite, thrust positive and near m·g, the thrust inversion well posed
-//! (m_est g − μ_z > 0) and the attitude small (SPEC §18: |φ|, |θ| below ≈0.35 rad). Also the CLI
-//! that runs them.
+//! (m_est g − μ_z > 0) and the attitude small (SPEC §18: |φ|, |θ| below ≈0.35 rad). The five
+//! SPEC v2 examples run to the end (finite, or a reported divergence — never a panic) with the
+//! metrics of their extensions. Also the CLI that runs them.
 
 mod common;
 
@@ -39,6 +40,32 @@ fn default_scenarios_fly_the_whole_horizon() {
             "{name}: rms position error {}",
             m.rms_position_error_user_ss
         );
+    }
+}
+
+#[test]
+fn v2_examples_run_to_the_end_with_the_metrics_of_their_extensions() {
+    for (name, s) in common::v2_example_scenarios() {
+        let (rkhs, inner) = (s.controller.kind.is_rkhs(), s.inner_loop.rkhs.enabled);
+        let result = run(s, &name, || 0.0, |_| {}).expect("valid scenario");
+        let m = match &result.metrics {
+            Metrics::Finite(m) => m,
+            Metrics::Diverged(d) => {
+                assert!(d.nonfinite_at_s > 0.0 && d.nonfinite_at_s <= 40.0, "{name}");
+                assert_eq!(d.n_steps, 40_000, "{name}");
+                continue;
+            }
+        };
+        assert_eq!(m.n_steps, 40_000, "{name}");
+        assert_eq!(m.kernel.is_some(), rkhs, "{name}: kernel-term metrics");
+        assert_eq!(
+            m.inner_kernel.is_some(),
+            inner,
+            "{name}: inner kernel-term metrics"
+        );
+        if let Some(k) = &m.kernel {
+            assert!(k.rms_estimate_error_n.is_finite(), "{name}");
+        }
     }
 }
 
@@ -143,6 +170,56 @@ fn cli_reports_a_divergent_run_as_a_result() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert_eq!(v["metrics"]["finite"], false);
     assert!(v["metrics"]["nonfinite_at_s"].as_f64().expect("time") < 0.1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cli_run_prints_the_v2_metrics_and_writes_the_learned_disturbance() {
+    let dir = scratch_dir("v2");
+    let series = dir.join("series.csv");
+    let out = cli()
+        .args(["run", "scenarios/v2_growth__sine.json", "--series"])
+        .arg(&series)
+        .args(["--series-every", "1000"])
+        .current_dir(common::root())
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let m = &v["metrics"];
+    // SPEC §22.6: from one centre at d = 0.05, N = 25 by 5.92 s.
+    assert_eq!(m["n_centers_final"], 25);
+    assert_eq!(m["centers_added"], 24);
+    assert!((m["last_center_added_at_s"].as_f64().expect("a time") - 5.917).abs() < 1e-9);
+    for key in [
+        "time_thrust_saturated_s",
+        "time_torque_saturated_s",
+        "rms_estimate_error_n",
+    ] {
+        assert!(m[key].is_number(), "{key}: {}", m[key]);
+    }
+    assert_eq!(v["static"]["n_centers"], 1, "static: the initial layout");
+    let csv = std::fs::read_to_string(&series).expect("series written");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    for column in [
+        "fhat_n_x_n",
+        "fhat_rot_z_nm",
+        "f_dist_y_n",
+        "n_centers",
+        "thrust_saturated",
+    ] {
+        assert!(header.contains(&column), "{column} missing");
+    }
+    let n_centers = header
+        .iter()
+        .position(|h| *h == "n_centers")
+        .expect("column");
+    let last: Vec<&str> = csv.lines().last().expect("rows").split(',').collect();
+    assert_eq!(last[n_centers], "25");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

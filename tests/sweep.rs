@@ -372,6 +372,10 @@ fn shipped_sweeps_expand_to_the_spec_point_counts() {
         ("length_scale", 72),
         ("run_time_vs_centers", 4),
         ("smoke", 3),
+        ("v2_actuators", 36),
+        ("v2_growth_threshold", 28),
+        ("v2_inner_rkhs", 32),
+        ("v2_kernels", 30),
     ];
     let mut files: Vec<String> = std::fs::read_dir(root().join("sweeps"))
         .expect("sweeps/ exists")
@@ -707,4 +711,51 @@ fn cancelling_an_incremental_sweep_stops_it() {
         SweepState::Finished,
         "cancelling a finished sweep changes nothing"
     );
+}
+
+#[test]
+fn v2_sweeps_set_up_the_extension_they_are_about() {
+    use rkhs_mrac::sim::rkhs::kernel::Kernel;
+    let kernels: BTreeSet<&str> = points(&load("sweeps/v2_kernels.json"))
+        .iter()
+        .map(|p| p.scenario.rkhs.kernel.as_str())
+        .collect();
+    assert_eq!(kernels.len(), Kernel::ALL.len(), "every kernel of SPEC §19");
+
+    for p in points(&load("sweeps/v2_growth_threshold.json")) {
+        let s = &p.scenario;
+        assert!(
+            s.rkhs.growth.enabled && s.controller.kind.is_rkhs(),
+            "{}",
+            p.label
+        );
+        if s.controller.kind == ControllerKind::RkhsCustom {
+            assert_eq!(s.n_centers(), 1, "{}: grows from one centre", p.label);
+        }
+    }
+    let actuators = points(&load("sweeps/v2_actuators.json"));
+    assert!(
+        actuators
+            .iter()
+            .all(|p| p.scenario.controller.kind == ControllerKind::Mrac)
+    );
+    assert_eq!(
+        actuators
+            .iter()
+            .filter(|p| p.scenario.actuators.hedging)
+            .count(),
+        actuators.len() / 2,
+        "each bound with and without hedging"
+    );
+    for p in points(&load("sweeps/v2_inner_rkhs.json")) {
+        let inner = &p.scenario.inner_loop;
+        assert!(inner.rkhs.enabled, "{}", p.label);
+        assert_eq!(
+            (inner.gamma_x, inner.gamma_r, inner.gamma_theta),
+            (0.0, 0.0, 0.0),
+            "{}: the inner MRAC rates are off (SPEC §20.5)",
+            p.label
+        );
+        assert_eq!(p.scenario.disturbance.torque_arm_m, [0.01, 0.02, 0.03]);
+    }
 }

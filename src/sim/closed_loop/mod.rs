@@ -1,5 +1,5 @@
 //! The closed loop: the model built from a scenario and the right-hand side `ẋ = F(t, x)`
-//! (SPEC §10.2, in [`derivative`]); the state layout (SPEC §10.1) is in [`layout`], the signals of
+//! (SPEC §10.2, in `derivative.rs`); the state layout (SPEC §10.1) is in [`layout`], the signals of
 //! one evaluation in [`Signals`].
 //!
 //! [`ClosedLoop::derivative`] is a pure function of `(t, x)` and the model; nothing is held between

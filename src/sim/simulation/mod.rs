@@ -4,7 +4,7 @@
 //! * [`read_model`] — everything a view needs, so no caller indexes the state or the model;
 //! * [`changes`] — live changes (scenario edits, centre moves) and restarts;
 //! * [`status`] — where a run stands;
-//! * [`growth`] — online centre growth between steps (SPEC §22).
+//! * `growth` — online centre growth between steps (SPEC §22).
 //!
 //! Policy-free: a run records no plotting history unless asked ([`Simulation::with_history`]),
 //! and the rules of interaction (how close a dragged centre may come to another, what a drag does
@@ -260,8 +260,10 @@ impl Simulation {
         &self.status
     }
 
-    /// The scenario in force: it reflects live changes and always rebuilds the current model (a
-    /// relocated centre turns its layout into `rkhs_custom`).
+    /// The scenario in force: it reflects live changes and rebuilds the current model (a relocated
+    /// centre turns its layout into `rkhs_custom`) — except for centres added online (SPEC §22),
+    /// which are run state like the weights: the scenario keeps the layout they grew from, so
+    /// that flying it from `t = 0` reproduces the run (see [`changes`]).
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
     }

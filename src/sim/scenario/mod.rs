@@ -14,6 +14,10 @@
 //!   damping ratios must be ≥ 0; `horizon_s` must be > 0 and at most [`MAX_STEPS`] steps.
 //! * The outer reference model must be Hurwitz (`kd·kp > ki`), otherwise the Lyapunov matrix of
 //!   (6.9) is not positive definite and the adaptive laws have no meaning.
+//! * The SPEC v2 blocks (`rkhs.kernel`, `rkhs.growth`, `inner_loop.rkhs`, `actuators`) are
+//!   validated even when disabled, as every layout is; the rules that concern the controller
+//!   (`baseline` with the inner RKHS term, growth without an RKHS controller or below the initial
+//!   `N`) only when enabled.
 
 mod actuators;
 mod checks;

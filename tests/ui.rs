@@ -395,11 +395,13 @@ fn settings_saved_before_run_specs_load_unchanged() {
     );
     assert_eq!(s.focus, RunId::of(ControllerKind::RkhsTorus));
     assert_eq!(s.speed, 3.0);
-    // Written back, they are the same text: an earlier build reads what this one saves.
+    // Written back, plain runs keep their old spelling (bare controller names) and the text reads
+    // back to the same settings. (Not byte-identical any more: the scenario gained the SPEC v2
+    // blocks, which are written with their defaults.)
     let mut written = MemoryStorage::default();
     eframe::set_value(&mut written, eframe::APP_KEY, &persisted);
-    assert_eq!(
-        eframe::Storage::get_string(&written, eframe::APP_KEY).as_deref(),
-        Some(saved)
-    );
+    let text = eframe::Storage::get_string(&written, eframe::APP_KEY).expect("written");
+    assert!(text.contains("compare:[mrac,rkhs_torus]"), "{text}");
+    let again: Persisted = eframe::get_value(&written, eframe::APP_KEY).expect("reads back");
+    assert_eq!(again, persisted);
 }

@@ -1,5 +1,6 @@
-//! Native batch runner for sweeps (SPEC §15): the points of a [`SweepSpec`] run in parallel on a
-//! rayon thread pool, and the results are written to an output directory.
+//! Batch runner for sweeps (SPEC §15): the points of a [`SweepSpec`] run in parallel on a rayon
+//! thread pool (one after another on WASI, which has no threads), and the results are written to
+//! an output directory.
 //!
 //! Every point runs through [`crate::sim::run`] on its own scenario, so a point's metrics do not
 //! depend on the number of threads — only `wall_time_s` and `normalized_run_time` do (and they
@@ -12,7 +13,6 @@
 
 use crate::sim::sweep::{SweepPoint, SweepSpec, summary_csv};
 use crate::sim::{Metrics, RunResult, ScenarioError, run};
-use rayon::prelude::*;
 use std::fmt;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -166,42 +166,59 @@ pub fn run_sweep_to_dir(
     })
 }
 
-/// Runs `points` on a pool of `jobs` threads; `on_point` may fail (e.g. writing a file), which
-/// stops the sweep.
+/// Runs `points` on `jobs` threads; `on_point` may fail (e.g. writing a file), which stops the
+/// sweep.
 fn run_points(
     points: &[SweepPoint],
     jobs: usize,
     on_point: impl Fn(&PointDone<'_>) -> Result<(), BatchError> + Sync,
 ) -> Result<Vec<RunResult>, BatchError> {
+    let steps_total = points.iter().map(|p| p.scenario.n_steps()).sum();
+    let points_done = AtomicUsize::new(0);
+    let steps_done = AtomicU64::new(0);
+    let origin = Instant::now();
+    map_points(points, jobs, |point| {
+        let clock = || origin.elapsed().as_secs_f64();
+        let result = run(point.scenario.clone(), &point.scenario_file, clock, |_| {})
+            .map_err(|e| point.error(e))?;
+        let n = point.scenario.n_steps();
+        on_point(&PointDone {
+            point,
+            result: &result,
+            points_done: points_done.fetch_add(1, Ordering::SeqCst) + 1,
+            points_total: points.len(),
+            steps_done: steps_done.fetch_add(n, Ordering::SeqCst) + n,
+            steps_total,
+        })?;
+        Ok(result)
+    })
+}
+
+/// `run_point` of every point on a rayon pool of `jobs` threads (0 counts as 1), in point order.
+#[cfg(not(target_arch = "wasm32"))]
+fn map_points(
+    points: &[SweepPoint],
+    jobs: usize,
+    run_point: impl Fn(&SweepPoint) -> Result<RunResult, BatchError> + Send + Sync,
+) -> Result<Vec<RunResult>, BatchError> {
+    use rayon::prelude::*;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .thread_name(|i| format!("sweep-{i}"))
         .build()
         .map_err(|e| BatchError::ThreadPool(e.to_string()))?;
-    let steps_total = points.iter().map(|p| p.scenario.n_steps()).sum();
-    let points_done = AtomicUsize::new(0);
-    let steps_done = AtomicU64::new(0);
-    let origin = Instant::now();
-    pool.install(|| {
-        points
-            .par_iter()
-            .map(|point| {
-                let clock = || origin.elapsed().as_secs_f64();
-                let result = run(point.scenario.clone(), &point.scenario_file, clock, |_| {})
-                    .map_err(|e| point.error(e))?;
-                let n = point.scenario.n_steps();
-                on_point(&PointDone {
-                    point,
-                    result: &result,
-                    points_done: points_done.fetch_add(1, Ordering::SeqCst) + 1,
-                    points_total: points.len(),
-                    steps_done: steps_done.fetch_add(n, Ordering::SeqCst) + n,
-                    steps_total,
-                })?;
-                Ok(result)
-            })
-            .collect()
-    })
+    pool.install(|| points.par_iter().map(run_point).collect())
+}
+
+/// `run_point` of every point, one after another: WASI (the only wasm32 build of this module) has
+/// no threads to spawn, so `jobs` is ignored there.
+#[cfg(target_arch = "wasm32")]
+fn map_points(
+    points: &[SweepPoint],
+    _jobs: usize,
+    run_point: impl Fn(&SweepPoint) -> Result<RunResult, BatchError>,
+) -> Result<Vec<RunResult>, BatchError> {
+    points.iter().map(run_point).collect()
 }
 
 fn write(path: &Path, contents: String) -> Result<(), BatchError> {

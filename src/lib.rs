@@ -1,8 +1,8 @@
 //! rkhs-mrac: a quadcopter flight-control simulator with robust MRAC and an RKHS adaptive term.
 //!
 //! * [`sim`] — the headless core (no UI dependency; usable as a library on its own).
-//! * `cli` — the command line (native only).
-//! * `batch` — the parallel sweep runner behind `rkhs-mrac sweep` (native only).
+//! * `cli` — the command line (native and WASI; not in the web build).
+//! * `batch` — the sweep runner behind `rkhs-mrac sweep` (parallel natively, sequential on WASI).
 //! * `workbench`, `presets` — the experiment the app shows and its commands (no UI dependency).
 //! * `app`, `ui`, `render` — the interactive visualiser (feature `app`).
 
@@ -16,9 +16,10 @@ pub mod share;
 pub mod sim;
 pub mod workbench;
 
-#[cfg(not(target_arch = "wasm32"))]
+// Not in the web build (wasm32-unknown-unknown has no files and no process to exit).
+#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
 pub mod batch;
-#[cfg(not(target_arch = "wasm32"))]
+#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
 pub mod cli;
 
 #[cfg(feature = "app")]

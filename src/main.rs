@@ -1,12 +1,14 @@
 //! `rkhs-mrac` entry point: the only place that knows about native vs. web.
 //!
 //! Native: with no arguments (or `app`) it opens the visualiser; otherwise it is the command line
-//! (`rkhs-mrac --help`). Web: `trunk` builds this binary for wasm32 and starts the app in the page's
-//! canvas.
+//! (`rkhs-mrac --help`). WASI (`wasm32-wasip1`, `target_os = "wasi"`): the command line, built with
+//! `--no-default-features` (scripts/bench-wasm.sh runs it under node). Web
+//! (`wasm32-unknown-unknown`, `target_os = "unknown"`): `trunk` builds this binary and starts the
+//! app in the page's canvas.
 
 #![warn(clippy::unwrap_used, clippy::expect_used)]
 
-#[cfg(not(target_arch = "wasm32"))]
+#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let wants_app = args.is_empty() || args[0] == "app";
@@ -22,7 +24,7 @@ fn main() {
     std::process::exit(rkhs_mrac::cli::main(args));
 }
 
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
 fn main() {
     rkhs_mrac::app::start_web();
 }

@@ -68,15 +68,20 @@ pub fn weight_color(fraction: f32) -> Color32 {
     Color32::from_rgb(253, 231, 37)
 }
 
-/// The app's visuals: dark, set explicitly so native and browser look alike, and DejaVu Sans as
-/// the fallback font for the symbols egui's default fonts lack (‖, ℓ, ≥, combining hats …) — the
-/// browser has no system fonts to fall back on.
+/// The fallback font: DejaVu Sans 2.37 cut down to the symbols of the UI that egui's default
+/// fonts lack (‖, ℓ, ≥, ✓, combining hats …) plus a small margin — 27 kB instead of the whole
+/// 760 kB font (`scripts/subset-font.sh` regenerates it; `tests/fonts.rs` checks that every
+/// character of `src/` has a glyph). The browser has no system fonts to fall back on.
+pub const FALLBACK_FONT_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
+
+/// The app's visuals: dark, set explicitly so native and browser look alike, and
+/// [`FALLBACK_FONT_TTF`] after egui's default fonts in both families.
 pub fn apply(ctx: &egui::Context) {
     use egui::epaint::text::{FontData, FontInsert, FontPriority, InsertFontFamily};
     ctx.set_theme(egui::Theme::Dark);
     ctx.add_font(FontInsert {
-        name: "DejaVuSans".to_owned(),
-        data: FontData::from_static(dejavu::sans::regular()),
+        name: "DejaVuSans-subset".to_owned(),
+        data: FontData::from_static(FALLBACK_FONT_TTF),
         families: [egui::FontFamily::Proportional, egui::FontFamily::Monospace]
             .into_iter()
             .map(|family| InsertFontFamily {

@@ -79,12 +79,11 @@ EOF
 )"
 
 mkdir -p "$(dirname "$out")"
-# Keep the layout tables (mark positioning puts a combining hat over Θ), drop the hinting
-# instructions (egui rasterises without them) and the glyph names.
+# Keep the layout tables (mark positioning puts a combining hat over Θ) and the hinting
+# instructions (egui hints glyphs as the whole font would be hinted); drop the glyph names.
 "$venv/bin/pyftsubset" "$source_font" \
     --unicodes="$unicodes" \
     --layout-features='*' \
-    --no-hinting \
     --desubroutinize \
     --drop-tables+=FFTM \
     --output-file="$out"

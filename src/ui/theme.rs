@@ -69,7 +69,7 @@ pub fn weight_color(fraction: f32) -> Color32 {
 }
 
 /// The fallback font: DejaVu Sans 2.37 cut down to the symbols of the UI that egui's default
-/// fonts lack (‖, ℓ, ≥, ✓, combining hats …) plus a small margin — 27 kB instead of the whole
+/// fonts lack (‖, ℓ, ≥, ✓, combining hats …) plus a small margin — 37 kB instead of the whole
 /// 760 kB font (`scripts/subset-font.sh` regenerates it; `tests/fonts.rs` checks that every
 /// character of `src/` has a glyph). The browser has no system fonts to fall back on.
 pub const FALLBACK_FONT_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");

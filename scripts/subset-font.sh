@@ -1,41 +1,61 @@
 #!/usr/bin/env bash
-# Regenerates assets/fonts/DejaVuSans-subset.ttf, the fallback font of the app (src/ui/theme.rs):
-# DejaVu Sans 2.37 cut down to the characters the UI can show that egui's own fonts may lack.
+# Regenerates the app's fonts in assets/fonts/ (installed by src/ui/theme.rs): subsets of egui's
+# two default fonts and of the fallback font, cut down to the characters the UI shows.
 #
 #   scripts/subset-font.sh
 #
-# The characters are every non-ASCII character of a string or char literal in src/ (the UI's
-# labels, and the core's messages that the UI shows), plus a small margin of the symbols a
-# control engineer writes next (the Greek alphabet, sub- and superscript digits, arrows, common
-# operators, combining accents for Θ̂-style estimates), so a new label rarely needs a new run.
-# tests/fonts.rs fails when a character of src/ is in none of the app's fonts: run this then.
+# * Hack-subset.ttf (monospace) and UbuntuLight-subset.ttf (proportional): egui 0.37's default
+#   fonts, from the epaint_default_fonts crate that Cargo.lock pins, kept for ASCII, Latin-1, the
+#   common punctuation (dashes, quotes, bullets, …), the euro sign and every character of the UI
+#   (see below) that the font has. Text typed into the UI in other scripts (Cyrillic, Latin
+#   Extended) then has no glyph in the browser; natively the system fonts supply it.
+# * DejaVuSans-subset.ttf: the fallback for the symbols egui's fonts lack, DejaVu Sans 2.37
+#   (Debian's fonts-dejavu-core) cut down to the UI's characters plus a small margin of the
+#   symbols a control engineer writes next (the Greek alphabet, sub- and superscript digits,
+#   arrows, common operators, combining accents for Θ̂-style estimates).
 #
-# Needs: python3 (pyftsubset from PyPI `fonttools`, pinned below, is installed into a temporary
-# virtualenv that is deleted afterwards) and Debian's fonts-dejavu-core (installed when missing).
-# CI does not run this: the subset font is committed.
+# The UI's characters are every non-ASCII character of a string or char literal in src/ (the
+# labels, and the core's messages that the UI shows). tests/fonts.rs fails when one of them has
+# no glyph, or would come from another font than with egui's whole default fonts: run this then.
+# Each subset keeps its hinting instructions and layout tables (kerning, mark positioning), so a
+# kept glyph renders exactly as from the whole font. Ubuntu Light is renamed "Ubuntu Light
+# derivative rkhs-mrac", as its licence (UFL 1.0, §2c) asks of a modified version.
+#
+# Needs python3 (pyftsubset from PyPI `fonttools`, pinned below, is installed into a temporary
+# virtualenv that is deleted afterwards), cargo (to locate epaint_default_fonts) and Debian's
+# fonts-dejavu-core (installed when missing). CI does not run this: the subsets are committed.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"
 
-source_font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
-out=assets/fonts/DejaVuSans-subset.ttf
+dejavu=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
 fonttools_version=4.69.1
 
-if [[ ! -f "$source_font" ]]; then
+if [[ ! -f "$dejavu" ]]; then
     sudo_cmd=()
     [[ $EUID -eq 0 ]] || sudo_cmd=(sudo)
     "${sudo_cmd[@]}" apt-get update -qq
     "${sudo_cmd[@]}" apt-get install -y -qq fonts-dejavu-core >/dev/null
 fi
 
+# egui's fonts, from the version of epaint_default_fonts in Cargo.lock.
+egui_fonts="$(cargo metadata --format-version 1 --locked | python3 -c '
+import json, os, sys
+meta = json.load(sys.stdin)
+paths = [p["manifest_path"] for p in meta["packages"] if p["name"] == "epaint_default_fonts"]
+if len(paths) != 1:
+    sys.exit(f"expected one epaint_default_fonts in Cargo.lock, found {len(paths)}")
+print(os.path.join(os.path.dirname(paths[0]), "fonts"))
+')"
+
 venv="$(mktemp -d)"
 trap 'rm -rf "$venv"' EXIT
 python3 -m venv "$venv"
 "$venv/bin/pip" install --quiet --disable-pip-version-check "fonttools==$fonttools_version"
 
-# The code points, as pyftsubset's comma-separated hex list.
-unicodes="$(python3 - <<'EOF'
+# The UI's code points (line 1) and the fallback's margin (line 2), as pyftsubset's lists.
+code_points="$(python3 - <<'PYTHON'
 import pathlib, re
 
 # Rust tokens that can hold text, in the order they must be tried at one position: comments
@@ -74,17 +94,47 @@ margin.update([0x2200, 0x2202, 0x2207, 0x2208, 0x2209, 0x2211, 0x2212, 0x2218, 0
                0x2264, 0x2265, 0x2282, 0x2286, 0x2297, 0x22C5])  # ∀ ∂ ∇ ∈ ∉ ∑ − ∘ √ ∝ ∞ ∥ ∧ ∨ ∩ ∪ ∫ ≈ ≠ ≡ ≤ ≥ ⊂ ⊆ ⊗ ⋅
 margin.update([0x25B2, 0x25B6, 0x25BC, 0x25C0, 0x25CB, 0x25CF, 0x2713, 0x2715, 0x2717])  # ▲ ▶ ▼ ◀ ○ ● ✓ ✕ ✗
 
-print(",".join(f"U+{c:04X}" for c in sorted(used | margin)))
-EOF
+print(",".join(f"U+{c:04X}" for c in sorted(used)))
+print(",".join(f"U+{c:04X}" for c in sorted(margin - used)))
+PYTHON
 )"
+used="$(sed -n 1p <<<"$code_points")"
+margin="$(sed -n 2p <<<"$code_points")"
+# ASCII, Latin-1, dashes, quotes, daggers, bullet, ellipsis, per mille, primes, angle quotes and
+# the euro sign: what text typed into the UI (a scenario name) most likely needs. Each of these
+# fonts makes up ~1/8 of the web wasm when whole, so the base set stays small.
+egui_base="U+0020-007E,U+00A0-00FF,U+2013-2014,U+2018-201E,U+2020-2022,U+2026,U+2030,U+2032-2033,U+2039-203A,U+20AC"
 
-mkdir -p "$(dirname "$out")"
-# Keep the layout tables (mark positioning puts a combining hat over Θ) and the hinting
-# instructions (egui hints glyphs as the whole font would be hinted); drop the glyph names.
-"$venv/bin/pyftsubset" "$source_font" \
-    --unicodes="$unicodes" \
-    --layout-features='*' \
-    --desubroutinize \
-    --drop-tables+=FFTM \
-    --output-file="$out"
-echo "$out: $(stat -c %s "$out") bytes, $(tr ',' '\n' <<<"$unicodes" | wc -l) code points requested (from $(stat -c %s "$source_font") bytes)"
+subset() { # subset SOURCE OUTPUT UNICODES
+    "$venv/bin/pyftsubset" "$1" --unicodes="$3" --layout-features='*' \
+        --drop-tables+=FFTM,DSIG --output-file="$2"
+    echo "$2: $(stat -c %s "$2") bytes (from $(stat -c %s "$1"))"
+}
+mkdir -p assets/fonts
+subset "$egui_fonts/Hack-Regular.ttf" assets/fonts/Hack-subset.ttf "$egui_base,$used"
+subset "$egui_fonts/Ubuntu-Light.ttf" assets/fonts/UbuntuLight-subset.ttf "$egui_base,$used"
+subset "$dejavu" assets/fonts/DejaVuSans-subset.ttf "$used,$margin"
+
+# UFL 1.0 §2c: a modified version that is not substantially changed keeps the original name
+# with "derivative X" appended.
+"$venv/bin/python" - assets/fonts/UbuntuLight-subset.ttf <<'PYTHON'
+import sys
+from fontTools.ttLib import TTFont
+
+path = sys.argv[1]
+font = TTFont(path, recalcTimestamp=False)  # reproducible: keep the source's date
+names = font["name"]
+new = {
+    1: "Ubuntu Light derivative rkhs-mrac",  # family
+    3: "Ubuntu Light derivative rkhs-mrac",  # unique identifier
+    4: "Ubuntu Light derivative rkhs-mrac",  # full name
+    6: "UbuntuLightDerivativeRkhs-mrac",  # PostScript name (no spaces)
+    16: "Ubuntu derivative rkhs-mrac",  # typographic family
+}
+for record in list(names.names):
+    if record.nameID in new:
+        names.setName(new[record.nameID], record.nameID, record.platformID, record.platEncID,
+                      record.langID)
+font.save(path)
+PYTHON
+echo "$(tr ',' '\n' <<<"$used" | wc -l) code points of the UI, $(tr ',' '\n' <<<"$margin" | wc -l) more in the fallback"

@@ -68,26 +68,59 @@ pub fn weight_color(fraction: f32) -> Color32 {
     Color32::from_rgb(253, 231, 37)
 }
 
-/// The fallback font: DejaVu Sans 2.37 cut down to the symbols of the UI that egui's default
-/// fonts lack (‖, ℓ, ≥, ✓, combining hats …) plus a small margin — 37 kB instead of the whole
-/// 760 kB font (`scripts/subset-font.sh` regenerates it; `tests/fonts.rs` checks that every
-/// character of `src/` has a glyph). The browser has no system fonts to fall back on.
+/// egui's monospace font, Hack, cut down to Latin-1 and the UI's characters (61 kB instead of
+/// 309 kB). `assets/fonts/` has the licences; `scripts/subset-font.sh` regenerates the three
+/// subsets and `tests/fonts.rs` checks them against `src/`.
+pub const HACK_TTF: &[u8] = include_bytes!("../../assets/fonts/Hack-subset.ttf");
+/// egui's proportional font, Ubuntu Light, cut down likewise (105 kB instead of 362 kB).
+pub const UBUNTU_LIGHT_TTF: &[u8] = include_bytes!("../../assets/fonts/UbuntuLight-subset.ttf");
+/// The fallback for the symbols of the UI that egui's fonts lack (‖, ℓ, ≥, ✓, combining hats …):
+/// DejaVu Sans cut down to them plus a small margin (37 kB instead of 760 kB). The browser has no
+/// system fonts to fall back on.
 pub const FALLBACK_FONT_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
 
-/// The app's visuals: dark, set explicitly so native and browser look alike, and
-/// [`FALLBACK_FONT_TTF`] after egui's default fonts in both families.
+/// The app's fonts: egui 0.37's default families and fonts — monospace Hack, Ubuntu Light, egui's
+/// icons; proportional Ubuntu Light, egui's icons — with the subsets in place of the whole fonts
+/// and [`FALLBACK_FONT_TTF`] last in both families. Every character of the UI comes from the same
+/// font as with egui's whole default fonts (`tests/fonts.rs`), so it renders exactly as before;
+/// the web build (where the subsets matter) does not embed egui's whole fonts at all.
+pub fn font_definitions() -> egui::FontDefinitions {
+    use egui::{FontData, FontFamily, FontTweak};
+    use std::sync::Arc;
+    let mut fonts = egui::FontDefinitions::empty();
+    for (name, data) in [
+        ("Hack", FontData::from_static(HACK_TTF)),
+        ("Ubuntu-Light", FontData::from_static(UBUNTU_LIGHT_TTF)),
+        (
+            "egui-icons",
+            // egui's own scale for its icon font.
+            FontData::from_static(epaint_default_fonts::EGUI_ICONS).tweak(FontTweak {
+                scale: 0.90,
+                ..FontTweak::default()
+            }),
+        ),
+        (
+            "DejaVuSans-subset",
+            FontData::from_static(FALLBACK_FONT_TTF),
+        ),
+    ] {
+        fonts.font_data.insert(name.to_owned(), Arc::new(data));
+    }
+    let family = |names: &[&str]| names.iter().map(|&n| n.to_owned()).collect();
+    fonts.families.insert(
+        FontFamily::Monospace,
+        family(&["Hack", "Ubuntu-Light", "egui-icons", "DejaVuSans-subset"]),
+    );
+    fonts.families.insert(
+        FontFamily::Proportional,
+        family(&["Ubuntu-Light", "egui-icons", "DejaVuSans-subset"]),
+    );
+    fonts
+}
+
+/// The app's visuals: dark, set explicitly so native and browser look alike, and the app's
+/// [`font_definitions`].
 pub fn apply(ctx: &egui::Context) {
-    use egui::epaint::text::{FontData, FontInsert, FontPriority, InsertFontFamily};
     ctx.set_theme(egui::Theme::Dark);
-    ctx.add_font(FontInsert {
-        name: "DejaVuSans-subset".to_owned(),
-        data: FontData::from_static(FALLBACK_FONT_TTF),
-        families: [egui::FontFamily::Proportional, egui::FontFamily::Monospace]
-            .into_iter()
-            .map(|family| InsertFontFamily {
-                family,
-                priority: FontPriority::Lowest,
-            })
-            .collect(),
-    });
+    ctx.set_fonts(font_definitions());
 }

@@ -65,8 +65,28 @@ step_web() {
     export DRAG_AT="${DRAG_AT:-0.43,0.30}"
     # (no anyhow backtrace of trunk's own on a compile error: the cargo message is what matters)
     RUST_LIB_BACKTRACE=0 trunk build --release
-    ls -l dist/*.wasm
+    check_web_size dist
     tests/e2e/browser.sh dist
+}
+
+# The web bundle's limits (issue 11): the wasm as served, and gzipped (gzip -9, as a static host
+# would compress it). docs/web.md says what makes up the size and what was cut.
+WASM_MAX_BYTES=5000000
+WASM_MAX_GZIP_BYTES=2000000
+
+check_web_size() {
+    local dir="$1" wasm bytes gzip_bytes
+    wasm="$(find "$dir" -maxdepth 1 -name '*_bg.wasm' -print -quit)"
+    [[ -n "$wasm" ]] || { echo "no *_bg.wasm in $dir" >&2; return 1; }
+    bytes="$(stat -c %s "$wasm")"
+    gzip_bytes="$(gzip -9 -c "$wasm" | wc -c)"
+    awk -v f="$(basename "$wasm")" -v b="$bytes" -v g="$gzip_bytes" -v mb="$WASM_MAX_BYTES" -v mg="$WASM_MAX_GZIP_BYTES" 'BEGIN {
+        printf "web bundle %s: %.2f MB (limit %.2f MB), gzipped %.2f MB (limit %.2f MB)\n", f, b / 1e6, mb / 1e6, g / 1e6, mg / 1e6
+    }'
+    if ((bytes > WASM_MAX_BYTES || gzip_bytes > WASM_MAX_GZIP_BYTES)); then
+        echo "the web bundle is over its size limit: $bytes bytes (max $WASM_MAX_BYTES), gzipped $gzip_bytes (max $WASM_MAX_GZIP_BYTES); see docs/web.md" >&2
+        return 1
+    fi
 }
 
 describe() {
@@ -76,7 +96,7 @@ describe() {
         core-deps) echo "cargo tree --no-default-features: no UI crate in the headless core" ;;
         test) echo "cargo test --release" ;;
         native) echo "cargo build --release + tests/e2e/native_smoke.sh (Xvfb, lavapipe)" ;;
-        web) echo "trunk build --release + tests/e2e/browser.sh dist (headless Chromium)" ;;
+        web) echo "trunk build --release + wasm size limits + tests/e2e/browser.sh dist (headless Chromium)" ;;
     esac
 }
 

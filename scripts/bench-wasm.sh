@@ -15,6 +15,8 @@
 # Environment:
 #   WASM_PROFILE    cargo profile of the wasm build (default `release`; `web` is the page's)
 #   NATIVE_PROFILE  cargo profile of the native build (default `release`)
+#   WASM_OPT        wasm-opt flags to run on the wasm first, e.g. `-O3` (default: none; wasm-opt
+#                   132 from .tools/node_modules/.bin, as the web build uses)
 #   SCENARIOS       scenario files to run (default: the three of benches/scenarios/, below)
 #
 # The native build goes to target/<host triple>/ (an explicit --target), so it leaves the app
@@ -55,6 +57,13 @@ echo "    native: $((SECONDS - start)) s"
 start=$SECONDS
 cargo build --quiet --no-default-features --bin rkhs-mrac --profile "$wasm_profile" --target wasm32-wasip1
 echo "    wasm:   $((SECONDS - start)) s, $(stat -c %s "$wasm") bytes"
+if [[ -n "${WASM_OPT:-}" ]]; then
+    start=$SECONDS
+    read -r -a wasm_opt_flags <<<"$WASM_OPT"
+    "$repo/.tools/node_modules/.bin/wasm-opt" "${wasm_opt_flags[@]}" "$wasm" -o "$wasm.opt.wasm"
+    wasm="$wasm.opt.wasm"
+    echo "    wasm-opt ${WASM_OPT}: $((SECONDS - start)) s, $(stat -c %s "$wasm") bytes"
+fi
 
 # metrics.normalized_run_time and metrics.steady_state_error of a result JSON on stdin.
 metrics() {

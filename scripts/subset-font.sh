@@ -6,7 +6,8 @@
 #
 # * Hack-subset.ttf (monospace) and UbuntuLight-subset.ttf (proportional): egui 0.37's default
 #   fonts, from the epaint_default_fonts crate that Cargo.lock pins, kept for ASCII, Latin-1, the
-#   common punctuation (dashes, quotes, bullets, …), the euro sign and every character of the UI
+#   Greek letters, the common punctuation (dashes, quotes, bullets, …), the euro sign, a few math
+#   symbols and every character of the UI
 #   (see below) that the font has. Text typed into the UI in other scripts (Cyrillic, Latin
 #   Extended) then has no glyph in the browser; natively the system fonts supply it.
 # * DejaVuSans-subset.ttf: the fallback for the symbols egui's fonts lack, DejaVu Sans 2.37
@@ -100,10 +101,11 @@ PYTHON
 )"
 used="$(sed -n 1p <<<"$code_points")"
 margin="$(sed -n 2p <<<"$code_points")"
-# ASCII, Latin-1, dashes, quotes, daggers, bullet, ellipsis, per mille, primes, angle quotes and
-# the euro sign: what text typed into the UI (a scenario name) most likely needs. Each of these
-# fonts makes up ~1/8 of the web wasm when whole, so the base set stays small.
-egui_base="U+0020-007E,U+00A0-00FF,U+2013-2014,U+2018-201E,U+2020-2022,U+2026,U+2030,U+2032-2033,U+2039-203A,U+20AC"
+# ASCII, Latin-1, the Greek letters, dashes, quotes, daggers, bullet, ellipsis, per mille, primes,
+# angle quotes, the euro sign and ∂ ∆ ∑ − √ ∞ ≈ ≠ ≤ ≥: what labels and typed text (a scenario
+# name) most likely need. Each of these fonts makes up ~1/8 of the web wasm when whole, so the
+# base set stays small.
+egui_base="U+0020-007E,U+00A0-00FF,U+0391-03A9,U+03B1-03C9,U+2013-2014,U+2018-201E,U+2020-2022,U+2026,U+2030,U+2032-2033,U+2039-203A,U+20AC,U+2202,U+2206,U+2211,U+2212,U+221A,U+221E,U+2248,U+2260,U+2264,U+2265"
 
 subset() { # subset SOURCE OUTPUT UNICODES
     "$venv/bin/pyftsubset" "$1" --unicodes="$3" --layout-features='*' \

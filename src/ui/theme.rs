@@ -68,11 +68,11 @@ pub fn weight_color(fraction: f32) -> Color32 {
     Color32::from_rgb(253, 231, 37)
 }
 
-/// egui's monospace font, Hack, cut down to Latin-1 and the UI's characters (61 kB instead of
-/// 309 kB). `assets/fonts/` has the licences; `scripts/subset-font.sh` regenerates the three
+/// egui's monospace font, Hack, cut down to Latin-1, Greek and the UI's characters (69 kB instead
+/// of 309 kB). `assets/fonts/` has the licences; `scripts/subset-font.sh` regenerates the three
 /// subsets and `tests/fonts.rs` checks them against `src/`.
 pub const HACK_TTF: &[u8] = include_bytes!("../../assets/fonts/Hack-subset.ttf");
-/// egui's proportional font, Ubuntu Light, cut down likewise (105 kB instead of 362 kB).
+/// egui's proportional font, Ubuntu Light, cut down likewise (126 kB instead of 362 kB).
 pub const UBUNTU_LIGHT_TTF: &[u8] = include_bytes!("../../assets/fonts/UbuntuLight-subset.ttf");
 /// The fallback for the symbols of the UI that egui's fonts lack (‖, ℓ, ≥, ✓, combining hats …):
 /// DejaVu Sans cut down to them plus a small margin (37 kB instead of 760 kB). The browser has no

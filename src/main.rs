@@ -1,17 +1,19 @@
 //! `rkhs-mrac` entry point: the only place that knows about native vs. web.
 //!
 //! Native: with no arguments (or `app`) it opens the visualiser (`launch_native.rs`); otherwise it
-//! is the command line (`rkhs-mrac --help`). Web: `trunk` builds this binary for wasm32 and
-//! starts the app in the page's canvas (`launch_web.rs`).
+//! is the command line (`rkhs-mrac --help`). WASI (`wasm32-wasip1`, `target_os = "wasi"`): the
+//! command line, built with `--no-default-features` (scripts/bench-wasm.sh runs it under node).
+//! Web (`wasm32-unknown-unknown`, `target_os = "unknown"`): `trunk` builds this binary and starts
+//! the app in the page's canvas (`launch_web.rs`).
 
 #![warn(clippy::unwrap_used, clippy::expect_used)]
 
 #[cfg(all(not(target_arch = "wasm32"), feature = "app"))]
 mod launch_native;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
 mod launch_web;
 
-#[cfg(not(target_arch = "wasm32"))]
+#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let wants_app = args.is_empty() || args[0] == "app";
@@ -27,7 +29,7 @@ fn main() {
     std::process::exit(rkhs_mrac::cli::main(args));
 }
 
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
 fn main() {
     launch_web::start();
 }

@@ -37,16 +37,20 @@ step_clippy() {
 }
 
 step_core_deps() {
-    # The headless core (no default features) must not pull in any UI crate.
-    local tree offenders
-    tree="$(cargo tree --no-default-features -e normal --prefix none)"
-    offenders="$(awk '{print $1}' <<<"$tree" | grep -E "$UI_CRATES" | sort -u || true)"
-    if [[ -n "$offenders" ]]; then
-        echo "the headless core (--no-default-features) depends on UI crates:" >&2
-        sed 's/^/  /' <<<"$offenders" >&2
-        return 1
-    fi
-    echo "headless core: $(awk '{print $1}' <<<"$tree" | sort -u | wc -l) crates, none of them a UI crate"
+    # Neither the simulation core (the rkhs-mrac-sim crate) nor the headless CLI build (the app
+    # crate without default features) may pull in any UI crate.
+    local target tree offenders
+    for target in "-p rkhs-mrac-sim" "-p rkhs-mrac --no-default-features"; do
+        # shellcheck disable=SC2086 # the target is two or three words on purpose
+        tree="$(cargo tree $target -e normal --prefix none)"
+        offenders="$(awk '{print $1}' <<<"$tree" | grep -E "$UI_CRATES" | sort -u || true)"
+        if [[ -n "$offenders" ]]; then
+            echo "cargo tree $target depends on UI crates:" >&2
+            sed 's/^/  /' <<<"$offenders" >&2
+            return 1
+        fi
+        echo "cargo tree $target: $(awk '{print $1}' <<<"$tree" | sort -u | wc -l) crates, none of them a UI crate"
+    done
 }
 
 step_test() {
@@ -93,7 +97,7 @@ describe() {
     case "$1" in
         fmt) echo "cargo fmt --all -- --check" ;;
         clippy) echo "cargo clippy --release --all-targets -- -D warnings" ;;
-        core-deps) echo "cargo tree --no-default-features: no UI crate in the headless core" ;;
+        core-deps) echo "cargo tree of rkhs-mrac-sim and of the headless CLI: no UI crate" ;;
         test) echo "cargo test --release" ;;
         native) echo "cargo build --release + tests/e2e/native_smoke.sh (Xvfb, lavapipe)" ;;
         web) echo "trunk build --release + wasm size limits + tests/e2e/browser.sh dist (headless Chromium)" ;;

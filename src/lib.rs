@@ -13,7 +13,8 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod share;
-pub mod sim;
+/// The headless core, its own crate (`src/sim/`, `rkhs-mrac-sim`).
+pub use rkhs_mrac_sim as sim;
 pub mod workbench;
 
 // Not in the web build (wasm32-unknown-unknown has no files and no process to exit).

@@ -4,7 +4,7 @@ use serde_json::Value;
 
 /// Writes a partial document `delta` over `base`: objects merge field by field (recursively),
 /// anything else replaces. A field `base` lacks is added, so that a later parse with
-/// [`crate::sim::Scenario::from_value`] reports it by path instead of dropping it silently.
+/// [`crate::Scenario::from_value`] reports it by path instead of dropping it silently.
 pub fn merge(base: &mut Value, delta: Value) {
     match (base, delta) {
         (Value::Object(b), Value::Object(d)) => {

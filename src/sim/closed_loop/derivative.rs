@@ -4,10 +4,10 @@
 
 use super::layout::{self, Block};
 use super::{ClosedLoop, Signals, Workspace};
-use crate::sim::inner_loop::gyroscopic_regressor;
-use crate::sim::kinematics::EulerTrig;
-use crate::sim::rkhs::RkhsTerm;
-use crate::sim::thrust;
+use crate::inner_loop::gyroscopic_regressor;
+use crate::kinematics::EulerTrig;
+use crate::rkhs::RkhsTerm;
+use crate::thrust;
 use nalgebra::{Vector3, Vector6};
 
 #[inline]

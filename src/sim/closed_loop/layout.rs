@@ -7,7 +7,7 @@
 //! every reader asks it for ranges instead of assuming a length: `N` grows between steps when
 //! centres are added online (SPEC §22), which shifts `Θ̂_N,rot`.
 
-use crate::sim::integrator::ZeroBlocks;
+use crate::integrator::ZeroBlocks;
 use std::ops::Range;
 
 /// Position `r` [m] (NED).

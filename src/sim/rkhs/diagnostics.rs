@@ -3,8 +3,8 @@
 
 use super::RkhsTerm;
 use super::gram::{min_separation, symmetric_spectrum};
-use crate::sim::scenario::DiagnosticsConfig;
-use crate::sim::trajectory::Trajectory;
+use crate::scenario::DiagnosticsConfig;
+use crate::trajectory::Trajectory;
 use nalgebra::{DMatrix, Vector3};
 
 /// Fewest centres for which the dense block product of [`RkhsTerm::power_sup`] is considered.

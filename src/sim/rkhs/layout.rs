@@ -1,8 +1,8 @@
 //! Centre layouts of the kernel term: cube lattice (7.4), torus around the user velocity curve
 //! (7.5)–(7.6) and free-form centres (§7.3b).
 
-use crate::sim::scenario::{ControllerKind, CubeConfig, Scenario, TorusConfig};
-use crate::sim::trajectory::Trajectory;
+use crate::scenario::{ControllerKind, CubeConfig, Scenario, TorusConfig};
+use crate::trajectory::Trajectory;
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 

@@ -2,7 +2,7 @@
 
 use super::checks::{field, non_negative};
 use super::{ControllerKind, ScenarioError};
-use crate::sim::rkhs::MAX_CENTERS;
+use crate::rkhs::MAX_CENTERS;
 use serde::{Deserialize, Serialize};
 
 /// Online growth of the outer centre layout (SPEC §22): between RK4 steps a centre is added at

@@ -3,8 +3,8 @@
 
 use super::checks::{field, non_negative, positive};
 use super::{ControllerKind, CubeConfig, ScenarioError};
-use crate::sim::rkhs::MAX_CENTERS;
-use crate::sim::rkhs::kernel::Kernel;
+use crate::rkhs::MAX_CENTERS;
+use crate::rkhs::kernel::Kernel;
 use serde::{Deserialize, Serialize};
 
 /// The inner-loop RKHS term `Θ̂_N,rotᵀ k_rot(ω)` (SPEC §20).

@@ -67,7 +67,7 @@ fn error(path: String, e: &serde_json::Error) -> ScenarioError {
 
 #[cfg(test)]
 mod tests {
-    use crate::sim::Scenario;
+    use crate::Scenario;
 
     #[test]
     fn a_text_error_keeps_its_position_as_numbers() {

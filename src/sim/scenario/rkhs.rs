@@ -3,7 +3,7 @@
 
 use super::checks::{at_least_one, each_finite, field, non_negative, positive};
 use super::{ControllerKind, GrowthConfig, ScenarioError};
-use crate::sim::rkhs::kernel::Kernel;
+use crate::rkhs::kernel::Kernel;
 use serde::{Deserialize, Serialize};
 
 /// Kernel term parameters (SPEC §7, §14).

@@ -15,12 +15,12 @@
 
 use super::status::{Applied, ChangeError};
 use super::{History, Simulation};
-use crate::sim::closed_loop::ClosedLoop;
-use crate::sim::metrics::StaticDiagnostics;
-use crate::sim::rkhs::RkhsTerm;
-use crate::sim::rkhs::gram::COINCIDENT_FRACTION;
-use crate::sim::rkhs::layout::centers;
-use crate::sim::scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
+use crate::closed_loop::ClosedLoop;
+use crate::metrics::StaticDiagnostics;
+use crate::rkhs::RkhsTerm;
+use crate::rkhs::gram::COINCIDENT_FRACTION;
+use crate::rkhs::layout::centers;
+use crate::scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
 use nalgebra::Vector3;
 
 /// A validated scenario with its model built: what a run starts from or a change applies. Built

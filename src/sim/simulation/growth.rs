@@ -4,7 +4,7 @@
 //! state follows, and the generation changes so that views redraw the centres.
 
 use super::{Simulation, fresh_generation};
-use crate::sim::closed_loop::layout;
+use crate::closed_loop::layout;
 use nalgebra::Vector3;
 
 impl Simulation {

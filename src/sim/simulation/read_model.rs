@@ -3,14 +3,14 @@
 //! without them noticing, SPEC §10.1).
 
 use super::Simulation;
-use crate::sim::actuators::Actuators;
-use crate::sim::closed_loop::{StateLayout, layout};
-use crate::sim::metrics::GainNorms;
-use crate::sim::rkhs::RkhsTerm;
-use crate::sim::rkhs::diagnostics::PlaneSlice;
-use crate::sim::rkhs::gram::nearest_center;
-use crate::sim::rkhs::kernel::Kernel;
-use crate::sim::sample::Sample;
+use crate::actuators::Actuators;
+use crate::closed_loop::{StateLayout, layout};
+use crate::metrics::GainNorms;
+use crate::rkhs::RkhsTerm;
+use crate::rkhs::diagnostics::PlaneSlice;
+use crate::rkhs::gram::nearest_center;
+use crate::rkhs::kernel::Kernel;
+use crate::sample::Sample;
 use nalgebra::Vector3;
 
 /// The dead-zone widths in force (SPEC §6.5, §9.4).

@@ -1,6 +1,6 @@
 //! Where a run stands, and what became of a change asked of it.
 
-use crate::sim::scenario::ScenarioError;
+use crate::scenario::ScenarioError;
 use std::fmt;
 
 /// Where a run stands.

@@ -1,7 +1,7 @@
 //! Error attribution: which axis value or override of a sweep made an invalid point.
 
 use super::{FieldPath, SweepSpec, quoted, spacing_path};
-use crate::sim::scenario::ScenarioError;
+use crate::scenario::ScenarioError;
 use serde_json::Value;
 
 impl SweepSpec {

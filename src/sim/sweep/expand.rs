@@ -5,7 +5,7 @@ use super::{
     CUBE_N_PATH, CUBE_SPACING_PATH, FieldPath, MAX_POINTS, SweepAxis, SweepSpec, spacing_path,
     value_text,
 };
-use crate::sim::scenario::{Scenario, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError};
 use serde_json::Value;
 
 /// One point of a sweep: a complete scenario and the axis values that made it.

@@ -1,13 +1,13 @@
 //! Dotted field paths into a scenario's JSON (SPEC §12): `horizon_s`, `rkhs.cube.n_per_axis`,
 //! `outer_loop.q_diag[2]`, `rkhs.cube` — the same spelling as the paths of
-//! [`ScenarioError`](crate::sim::ScenarioError).
+//! [`ScenarioError`](crate::ScenarioError).
 //!
 //! A path is checked against a *template* (the default scenario with every field spelled out), so a
 //! misspelt field is reported before anything runs, and written into a *document* (a complete
 //! scenario) by [`FieldPath::set`]. An object value is merged into the block it names: fields it
 //! does not mention keep the document's values.
 
-use crate::sim::json;
+use crate::json;
 use serde_json::Value;
 use std::fmt;
 

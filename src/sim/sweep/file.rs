@@ -3,7 +3,7 @@
 
 use super::spec::scenario_value;
 use super::{SCHEMA_VERSION, SweepAxis, SweepBase, SweepSpec, quoted};
-use crate::sim::scenario::{Scenario, ScenarioError, parse};
+use crate::scenario::{Scenario, ScenarioError, parse};
 use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -12,7 +12,7 @@ use std::fmt;
 
 impl SweepSpec {
     /// Parses a sweep whose `base` is an inline scenario object. A `base` that is a file path is
-    /// an error here: use [`SweepSpec::from_json_with`] (natively, `crate::batch::load_sweep_file`).
+    /// an error here: use [`SweepSpec::from_json_with`] (natively, `rkhs_mrac::batch::load_sweep_file`).
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
         Self::from_json_with(text, |path| {
             Err(format!(

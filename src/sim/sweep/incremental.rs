@@ -3,7 +3,7 @@
 //! the points in order, and returns at once.
 //!
 //! Each point is a [`Simulation`] like any other and its [`RunResult`] is assembled by
-//! [`RunResult::from_simulation`], exactly as [`crate::sim::run`] does, so the metrics equal those
+//! [`RunResult::from_simulation`], exactly as [`crate::run`] does, so the metrics equal those
 //! of a single run of the point's scenario; only the wall time differs: it is the sum of the clock
 //! deltas spent stepping that point (the set-up — model, Gram inverse, §7.5 diagnostics — is not
 //! timed, as in `run`). The set-up of a point happens inside the `advance` call that starts it and
@@ -14,7 +14,7 @@
 //! not a time stamp frozen for the frame, or every stretch measures zero.
 //!
 //! ```
-//! use rkhs_mrac::sim::sweep::{IncrementalSweep, SweepSpec, SweepState};
+//! use rkhs_mrac_sim::sweep::{IncrementalSweep, SweepSpec, SweepState};
 //!
 //! let text = r#"{"schema_version": 1, "name": "demo", "base": {"horizon_s": 0.5},
 //!                "axes": [{"path": "controller.kind", "values": ["mrac", "rkhs_cube"]}]}"#;
@@ -27,11 +27,11 @@
 //! assert_eq!(sweep.results().len(), 2);
 //! let csv = sweep.summary_csv();
 //! # assert_eq!(csv.lines().count(), 3);
-//! # Ok::<(), rkhs_mrac::sim::ScenarioError>(())
+//! # Ok::<(), rkhs_mrac_sim::ScenarioError>(())
 //! ```
 
 use super::{SweepPoint, SweepSpec, summary_csv};
-use crate::sim::{RunResult, ScenarioError, Simulation};
+use crate::{RunResult, ScenarioError, Simulation};
 
 /// Where an incremental sweep stands.
 #[derive(Debug, Clone, PartialEq)]

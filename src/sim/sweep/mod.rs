@@ -38,13 +38,13 @@
 //!   `E = 0.8`); for `n = 1` the spacing is left as it is.
 //!
 //! Every point is written into the complete base document and re-parsed with
-//! [`Scenario::from_value`](crate::sim::Scenario::from_value), so it obeys every rule of SPEC §12; an invalid point is reported
+//! [`Scenario::from_value`](crate::Scenario::from_value), so it obeys every rule of SPEC §12; an invalid point is reported
 //! against the axis value (`axes[1].values[2]: …`) or override (`overrides["horizon_s"]: …`) that
 //! produced it, followed by the scenario field at fault. A point's scenario `name` becomes
 //! `<sweep name>[<index>] <label>` unless `name` itself is an override or an axis.
 //!
 //! The module is pure (no clock, no threads, no file system): a `base` file path is resolved by a
-//! loader the caller gives ([`SweepSpec::from_json_with`]; the native `crate::batch` reads it
+//! loader the caller gives ([`SweepSpec::from_json_with`]; the native `rkhs_mrac::batch` reads it
 //! relative to the sweep file), so the single-threaded web app can expand and run sweeps with
 //! [`IncrementalSweep`]; the native batch runner runs the points in parallel.
 //!

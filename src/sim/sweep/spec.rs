@@ -3,7 +3,7 @@
 
 use super::expand::{check_axes, count_points, label_keys};
 use super::{FieldPath, quoted};
-use crate::sim::scenario::{Scenario, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 

@@ -13,7 +13,7 @@
 //! line break is quoted as in RFC 4180.
 
 use super::{SweepPoint, value_text};
-use crate::sim::RunResult;
+use crate::RunResult;
 use serde_json::{Map, Value};
 use std::borrow::Cow;
 

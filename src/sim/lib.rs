@@ -7,6 +7,11 @@
 //! on). The app, the CLI, the sweeps ([`sweep`]) and the tests all drive
 //! [`simulation::Simulation`] or [`result::run`].
 
+// Nothing on a user path may panic (STYLE.md §7); tests (`cfg(test)`) are exempt via clippy.toml.
+#![warn(clippy::unwrap_used, clippy::expect_used)]
+// Units are written in brackets as in SPEC.md (`[m/s]`, `[N·m]`), which rustdoc reads as links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod actuators;
 pub mod closed_loop;
 pub mod disturbance;

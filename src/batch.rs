@@ -9,14 +9,17 @@
 //! Output directory layout ([`run_sweep_to_dir`]):
 //! * `sweep.json` — the sweep, self-contained (base scenario inline), written first;
 //! * `<index>_<label>.json` — one SPEC §13 result per point, written as each point finishes;
-//! * `summary.csv` — one row per point ([`crate::sim::sweep::summary`]), written at the end.
+//! * `summary.csv` — one row per point ([`crate::sim::sweep::summary`]), streamed at the end.
+//!
+//! How the progress is shown is the caller's business ([`SweepEvent`]; the CLI draws a bar).
 
-use crate::sim::sweep::{SweepPoint, SweepSpec, summary_csv};
-use crate::sim::{Metrics, RunResult, ScenarioError, run};
+use crate::input::read_document;
+use crate::sim::limits;
+use crate::sim::sweep::{SweepPoint, SweepSpec, write_summary_csv};
+use crate::sim::{RunResult, ScenarioError, run};
 use std::fmt;
-use std::io::{IsTerminal, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -71,6 +74,22 @@ pub struct PointDone<'a> {
     pub steps_total: u64,
 }
 
+/// What a running sweep reports, from its worker threads (points start and finish in any order).
+#[derive(Debug, Clone, Copy)]
+pub enum SweepEvent<'a> {
+    /// A worker takes up a point (its model is about to be built).
+    Started {
+        /// The point.
+        point: &'a SweepPoint,
+        /// Points in the sweep.
+        points_total: usize,
+        /// Steps `K` of all points.
+        steps_total: u64,
+    },
+    /// A point finished.
+    Finished(PointDone<'a>),
+}
+
 /// The files a sweep wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepOutput {
@@ -92,33 +111,36 @@ pub struct SweepOutput {
     pub wall_time_s: f64,
 }
 
-/// The number of threads the machine offers (1 if unknown).
+/// The number of threads the machine offers (1 if unknown), at most [`limits::JOBS`].
 pub fn default_jobs() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
+    std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(limits::JOBS.max_usize())
 }
 
-/// Reads a sweep file and its base scenario, resolving a `base` path relative to the sweep file.
-/// Errors name the field (`axes[0].path: unknown scenario field …`); the caller adds the file.
+/// Reads a sweep file (`-`: standard input) and its base scenario, resolving a `base` path
+/// relative to the sweep file (to the current directory for standard input); both are bounded by
+/// [`limits::DOCUMENT_BYTES`]. Errors name the field (`axes[0].path: unknown scenario field …`);
+/// the caller adds the file.
 pub fn load_sweep_file(path: &Path) -> Result<SweepSpec, ScenarioError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ScenarioError::new(".", format!("cannot read {}: {e}", path.display())))?;
-    let dir = path.parent().unwrap_or(Path::new(""));
-    SweepSpec::from_json_with(&text, |base| {
-        let file = dir.join(base);
-        std::fs::read_to_string(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))
-    })
+    let text = read_document(path).map_err(|e| ScenarioError::new(".", e))?;
+    let dir = match path.parent() {
+        Some(dir) if !crate::input::is_stdio(path) => dir,
+        _ => Path::new(""),
+    };
+    SweepSpec::from_json_with(&text, |base| read_document(&dir.join(base)))
 }
 
-/// Runs every point of `spec` on `jobs` threads (0 counts as 1); `on_point` is called from the
-/// worker threads as each point finishes. Results are in point order.
+/// Runs every point of `spec` on `jobs` threads (0 counts as 1); `on_event` is called from the
+/// worker threads as points start and finish. Results are in point order.
 pub fn run_sweep(
     spec: &SweepSpec,
     jobs: usize,
-    on_point: impl Fn(&PointDone<'_>) + Sync,
+    on_event: impl Fn(&SweepEvent<'_>) + Sync,
 ) -> Result<Vec<RunResult>, BatchError> {
     let points = spec.points()?;
-    run_points(&points, jobs, |done| {
-        on_point(done);
+    run_points(&points, jobs, |event| {
+        on_event(event);
         Ok(())
     })
 }
@@ -129,7 +151,7 @@ pub fn run_sweep_to_dir(
     spec: &SweepSpec,
     out_dir: &Path,
     jobs: usize,
-    on_point: impl Fn(&PointDone<'_>) + Sync,
+    on_event: impl Fn(&SweepEvent<'_>) + Sync,
 ) -> Result<SweepOutput, BatchError> {
     let start = Instant::now();
     let points = spec.points()?;
@@ -140,18 +162,17 @@ pub fn run_sweep_to_dir(
         .iter()
         .map(|p| out_dir.join(format!("{}.json", p.file_stem(points.len()))))
         .collect();
-    let results = run_points(&points, jobs, |done| {
-        if let Some(file) = point_files.get(done.point.index) {
+    let results = run_points(&points, jobs, |event| {
+        if let SweepEvent::Finished(done) = event
+            && let Some(file) = point_files.get(done.point.index)
+        {
             write(file, done.result.to_json_pretty() + "\n")?;
         }
-        on_point(done);
+        on_event(event);
         Ok(())
     })?;
     let summary_file = out_dir.join("summary.csv");
-    write(
-        &summary_file,
-        summary_csv(&spec.axis_paths(), &points, &results),
-    )?;
+    write_summary(&summary_file, &spec.axis_paths(), &points, &results)?;
     let ours: Vec<&PathBuf> = point_files
         .iter()
         .chain([&spec_file, &summary_file])
@@ -178,30 +199,35 @@ pub fn run_sweep_to_dir(
     })
 }
 
-/// Runs `points` on `jobs` threads; `on_point` may fail (e.g. writing a file), which stops the
+/// Runs `points` on `jobs` threads; `on_event` may fail (e.g. writing a file), which stops the
 /// sweep.
 fn run_points(
     points: &[SweepPoint],
     jobs: usize,
-    on_point: impl Fn(&PointDone<'_>) -> Result<(), BatchError> + Sync,
+    on_event: impl Fn(&SweepEvent<'_>) -> Result<(), BatchError> + Sync,
 ) -> Result<Vec<RunResult>, BatchError> {
     let steps_total = points.iter().map(|p| p.scenario.n_steps()).sum();
     let points_done = AtomicUsize::new(0);
     let steps_done = AtomicU64::new(0);
     let origin = Instant::now();
     map_points(points, jobs, |point| {
+        on_event(&SweepEvent::Started {
+            point,
+            points_total: points.len(),
+            steps_total,
+        })?;
         let clock = || origin.elapsed().as_secs_f64();
         let result = run(point.scenario.clone(), &point.scenario_file, clock, |_| {})
             .map_err(|e| point.error(e))?;
         let n = point.scenario.n_steps();
-        on_point(&PointDone {
+        on_event(&SweepEvent::Finished(PointDone {
             point,
             result: &result,
             points_done: points_done.fetch_add(1, Ordering::SeqCst) + 1,
             points_total: points.len(),
             steps_done: steps_done.fetch_add(n, Ordering::SeqCst) + n,
             steps_total,
-        })?;
+        }))?;
         Ok(result)
     })
 }
@@ -215,7 +241,7 @@ fn map_points(
 ) -> Result<Vec<RunResult>, BatchError> {
     use rayon::prelude::*;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
+        .num_threads(jobs.clamp(1, limits::JOBS.max_usize()))
         .thread_name(|i| format!("sweep-{i}"))
         .build()
         .map_err(|e| BatchError::ThreadPool(e.to_string()))?;
@@ -237,197 +263,23 @@ fn write(path: &Path, contents: String) -> Result<(), BatchError> {
     std::fs::write(path, contents).map_err(|e| io_error(path, &e))
 }
 
+/// `summary.csv`, streamed row by row.
+fn write_summary(
+    path: &Path,
+    axis_paths: &[&str],
+    points: &[SweepPoint],
+    results: &[RunResult],
+) -> Result<(), BatchError> {
+    let file = std::fs::File::create(path).map_err(|e| io_error(path, &e))?;
+    let mut out = BufWriter::new(file);
+    write_summary_csv(&mut out, axis_paths, points, results)
+        .and_then(|()| out.flush())
+        .map_err(|e| io_error(path, &e))
+}
+
 fn io_error(path: &Path, e: &std::io::Error) -> BatchError {
     BatchError::Io {
         path: path.to_owned(),
         message: e.to_string(),
-    }
-}
-
-/// Progress on stderr: on a terminal one redrawn line with a bar, points done/total, elapsed time
-/// and an estimate of the time left (from the steps done, so points with many centres — slower
-/// to set up and to step — make it optimistic), plus a line for each diverged point; otherwise
-/// one plain line per finished point, `[3/36] n_per_axis=4,kind=sine: finite, sse=0.01234 (0.21 s)`.
-#[derive(Debug)]
-pub struct StderrProgress {
-    start: Instant,
-    terminal: bool,
-    // Serialises the writes of the worker threads.
-    lock: Mutex<()>,
-}
-
-impl Default for StderrProgress {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl StderrProgress {
-    /// Starts the clock; draws a bar only when stderr is a terminal.
-    pub fn new() -> Self {
-        Self {
-            start: Instant::now(),
-            terminal: std::io::stderr().is_terminal(),
-            lock: Mutex::new(()),
-        }
-    }
-
-    /// Reports a finished point.
-    pub fn report(&self, done: &PointDone<'_>) {
-        let _guard = self.lock.lock();
-        let elapsed_s = self.start.elapsed().as_secs_f64();
-        let line = if self.terminal {
-            // A diverged point keeps a line of its own above the bar.
-            let diverged = if done.result.metrics.is_finite() {
-                String::new()
-            } else {
-                format!("\r{}\x1b[K\n", plain_line(done))
-            };
-            format!("{diverged}\r{}\x1b[K", bar_line(done, elapsed_s))
-        } else {
-            format!("{}\n", plain_line(done))
-        };
-        let mut err = std::io::stderr().lock();
-        // Progress output is best effort: a closed stderr must not stop the sweep.
-        let _ = err.write_all(line.as_bytes());
-        let _ = err.flush();
-    }
-
-    /// Ends the redrawn line (call once after the sweep).
-    pub fn finish(&self) {
-        if self.terminal {
-            eprintln!();
-        }
-    }
-}
-
-/// `[=====>     ]  12/36  0:12 elapsed  ETA 0:30  label`.
-fn bar_line(done: &PointDone<'_>, elapsed_s: f64) -> String {
-    const WIDTH: usize = 24;
-    let fraction = if done.steps_total == 0 {
-        1.0
-    } else {
-        done.steps_done as f64 / done.steps_total as f64
-    };
-    let filled = ((fraction * WIDTH as f64).round() as usize).min(WIDTH);
-    let bar = format!("{}{}", "=".repeat(filled), " ".repeat(WIDTH - filled));
-    let eta = if fraction > 0.0 {
-        clock_text(elapsed_s * (1.0 - fraction) / fraction)
-    } else {
-        "?".to_owned()
-    };
-    let label: String = done.point.label.chars().take(40).collect();
-    format!(
-        "[{bar}] {}/{}  {} elapsed  ETA {eta}  {label}",
-        done.points_done,
-        done.points_total,
-        clock_text(elapsed_s)
-    )
-}
-
-/// `[3/36] label: finite, sse=0.01234 (0.21 s)` or `…: diverged at t = 1.234 s (0.05 s)`.
-fn plain_line(done: &PointDone<'_>) -> String {
-    let outcome = match &done.result.metrics {
-        Metrics::Finite(m) => format!("finite, sse={}", short_number(m.steady_state_error)),
-        Metrics::Diverged(m) => format!("diverged at t = {:.3} s", m.nonfinite_at_s),
-    };
-    let (wall, _) = timing(done.result);
-    let wall = wall.map_or(String::new(), |w| format!(" ({w:.2} s)"));
-    format!(
-        "[{}/{}] {}: {outcome}{wall}",
-        done.points_done, done.points_total, done.point.label
-    )
-}
-
-/// `(wall_time_s, normalized_run_time)` of a result.
-fn timing(result: &RunResult) -> (Option<f64>, Option<f64>) {
-    match &result.metrics {
-        Metrics::Finite(m) => (m.wall_time_s, m.normalized_run_time),
-        Metrics::Diverged(m) => (m.wall_time_s, m.normalized_run_time),
-    }
-}
-
-/// `m:ss` (or `h:mm:ss`).
-fn clock_text(seconds: f64) -> String {
-    let s = seconds.max(0.0).round() as u64;
-    if s >= 3600 {
-        format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
-    } else {
-        format!("{}:{:02}", s / 60, s % 60)
-    }
-}
-
-/// Four significant digits, fixed-point between 1e-3 and 1e5, otherwise scientific.
-pub fn short_number(x: f64) -> String {
-    let a = x.abs();
-    if a == 0.0 || !a.is_finite() {
-        format!("{x}")
-    } else if (1e-3..1e5).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{x:.decimals$}")
-    } else {
-        format!("{x:.3e}")
-    }
-}
-
-/// The end-of-sweep table: label, finite, steady_state_error, fill_distance,
-/// normalized_run_time (empty where a value does not apply).
-pub fn summary_table(points: &[SweepPoint], results: &[RunResult]) -> String {
-    let header = [
-        "index",
-        "label",
-        "finite",
-        "steady_state_error",
-        "fill_distance",
-        "normalized_run_time",
-    ];
-    let mut rows: Vec<Vec<String>> = vec![header.iter().map(|h| (*h).to_owned()).collect()];
-    for (p, r) in points.iter().zip(results) {
-        let finite = r.metrics.finite();
-        let opt = |x: Option<f64>| x.map(short_number).unwrap_or_default();
-        rows.push(vec![
-            p.index.to_string(),
-            p.label.clone(),
-            r.metrics.is_finite().to_string(),
-            opt(finite.map(|m| m.steady_state_error)),
-            opt(r.static_diagnostics.rkhs.as_ref().map(|d| d.fill_distance)),
-            opt(timing(r).1),
-        ]);
-    }
-    let widths: Vec<usize> = (0..header.len())
-        .map(|c| {
-            let width = |r: &Vec<String>| r.get(c).map_or(0, |cell| cell.chars().count());
-            rows.iter().map(width).max().unwrap_or(0)
-        })
-        .collect();
-    rows.iter()
-        .map(|r| {
-            let cells: Vec<String> = r
-                .iter()
-                .zip(&widths)
-                .map(|(cell, w)| format!("{cell:<w$}"))
-                .collect();
-            cells.join("  ").trim_end().to_owned() + "\n"
-        })
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn short_numbers_keep_four_digits() {
-        assert_eq!(short_number(0.012345), "0.01235");
-        assert_eq!(short_number(2.5), "2.500");
-        assert_eq!(short_number(12345.0), "12345");
-        assert_eq!(short_number(2.5e-5), "2.500e-5");
-        assert_eq!(short_number(0.0), "0");
-    }
-
-    #[test]
-    fn clock_text_formats_minutes_and_hours() {
-        assert_eq!(clock_text(75.4), "1:15");
-        assert_eq!(clock_text(3725.0), "1:02:05");
     }
 }

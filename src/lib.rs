@@ -3,6 +3,7 @@
 //! * [`sim`] — the headless core (no UI dependency; usable as a library on its own).
 //! * `cli` — the command line (native and WASI; not in the web build).
 //! * `batch` — the sweep runner behind `rkhs-mrac sweep` (parallel natively, sequential on WASI).
+//! * `input` — bounded reading of scenario and sweep documents from files and stdin (not on the web).
 //! * `workbench` — the experiment the app shows, its runs, presets and commands (no UI dependency).
 //! * `app`, `ui`, `render` — the interactive visualiser (feature `app`); `files` — what its File
 //!   menu writes, decided without a window.
@@ -22,6 +23,8 @@ pub mod workbench;
 pub mod batch;
 #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
 pub mod cli;
+#[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
+pub mod input;
 
 #[cfg(feature = "app")]
 pub mod app;

@@ -15,18 +15,25 @@ mod launch_web;
 
 #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let wants_app = args.is_empty() || args[0] == "app";
-    #[cfg(feature = "app")]
-    if wants_app {
-        std::process::exit(launch_native::run(&args[args.len().min(1)..]));
-    }
-    #[cfg(not(feature = "app"))]
-    if wants_app {
-        eprintln!("this build has no visualiser (feature `app` is off); see `rkhs-mrac --help`");
-        std::process::exit(2);
-    }
-    std::process::exit(rkhs_mrac::cli::main(args));
+    std::process::exit(rkhs_mrac::cli::main(std::env::args_os(), launch_app));
+}
+
+/// Opens the native window with the options the command line parsed.
+#[cfg(all(not(target_arch = "wasm32"), feature = "app"))]
+fn launch_app(options: &rkhs_mrac::cli::AppArgs) -> i32 {
+    launch_native::run(options)
+}
+
+/// The headless builds (without the `app` feature, and on WASI) have no window to open.
+#[cfg(all(
+    not(all(target_arch = "wasm32", target_os = "unknown")),
+    any(target_arch = "wasm32", not(feature = "app"))
+))]
+fn launch_app(_options: &rkhs_mrac::cli::AppArgs) -> i32 {
+    rkhs_mrac::cli::output::note(
+        "error: this build has no visualiser (feature `app` is off); see 'rkhs-mrac --help'",
+    );
+    rkhs_mrac::cli::EXIT_USAGE
 }
 
 #[cfg(all(target_arch = "wasm32", target_os = "unknown"))]

@@ -10,9 +10,15 @@
 //! Floats survive exactly: serde_json writes the shortest decimal that reads back to the same
 //! `f64` and reads it back with `float_roundtrip`.
 //!
+//! Anyone can send a link, so decoding trusts nothing: a fragment longer than
+//! [`limits::SHARE_FRAGMENT_CHARS`] is refused before it is decoded, and the scenario it carries
+//! passes every bound of the scenario format (a `diagnostics.grid_per_axis` of 5000 is refused
+//! with its field path). Every failure is a [`ShareError`] that says why, for a notice.
+//!
 //! Pure: no UI, web or clock dependency.
 
 use crate::sim::json;
+use crate::sim::limits;
 use crate::sim::{Scenario, ScenarioError};
 use serde_json::{Map, Value};
 use std::fmt;
@@ -25,6 +31,8 @@ pub const VERSION: &str = "s1";
 pub enum ShareError {
     /// The fragment is not of the form `s<N>=…`.
     NotALink,
+    /// The fragment is longer than [`limits::SHARE_FRAGMENT_CHARS`] (checked before decoding).
+    TooLong(usize),
     /// A link of another version (e.g. `s2` from a newer app).
     UnsupportedVersion(String),
     /// The payload has a character outside the base64url alphabet, or an impossible length.
@@ -43,6 +51,11 @@ impl fmt::Display for ShareError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NotALink => write!(f, "not a scenario link: expected `#{VERSION}=…`"),
+            Self::TooLong(chars) => write!(
+                f,
+                "the link is too long: {}",
+                limits::SHARE_FRAGMENT_CHARS.refusal(*chars as u64)
+            ),
             Self::UnsupportedVersion(v) => write!(
                 f,
                 "link version `{v}` is not supported (this app reads `{VERSION}`)"
@@ -65,11 +78,19 @@ pub fn encode_fragment(scenario: &Scenario) -> Result<String, ShareError> {
         serde_json::to_value(Scenario::default()).map_err(|e| ShareError::Encode(e.to_string()))?;
     let delta = diff(&value, &defaults).unwrap_or_else(|| Value::Object(Map::new()));
     let json = serde_json::to_string(&delta).map_err(|e| ShareError::Encode(e.to_string()))?;
-    Ok(format!("#{VERSION}={}", base64url_encode(json.as_bytes())))
+    let fragment = format!("#{VERSION}={}", base64url_encode(json.as_bytes()));
+    // A link this app could not read back is not offered.
+    if fragment.len() as u64 > limits::SHARE_FRAGMENT_CHARS.max {
+        return Err(ShareError::TooLong(fragment.len()));
+    }
+    Ok(fragment)
 }
 
 /// The scenario of a fragment (with or without its leading `#`).
 pub fn decode_fragment(fragment: &str) -> Result<Scenario, ShareError> {
+    if fragment.len() as u64 > limits::SHARE_FRAGMENT_CHARS.max {
+        return Err(ShareError::TooLong(fragment.len()));
+    }
     let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
     let (version, payload) = fragment.split_once('=').ok_or(ShareError::NotALink)?;
     let looks_versioned = version
@@ -301,6 +322,45 @@ mod tests {
                 .starts_with("rkhs.lenght_scale: unknown field"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_crafted_link_is_refused_with_the_field_path_before_anything_is_built() {
+        // Issue 8: this link made the web page allocate 5000³ grid points and panic.
+        let payload = base64url_encode(br#"{"diagnostics":{"grid_per_axis":5000}}"#);
+        let e = decode_fragment(&format!("#s1={payload}")).expect_err("refused");
+        assert!(
+            e.to_string()
+                .starts_with("diagnostics.grid_per_axis: must be ≤ 101, got 5000"),
+            "{e}"
+        );
+        let e = decode_fragment("#s1=%%%").expect_err("damaged");
+        assert_eq!(
+            e.to_string(),
+            "the link is damaged: character '%' at position 0 is not base64url"
+        );
+    }
+
+    #[test]
+    fn an_overlong_link_is_refused_before_decoding() {
+        let max = limits::SHARE_FRAGMENT_CHARS.max as usize;
+        let long = format!("#s1={}", "A".repeat(max));
+        assert_eq!(decode_fragment(&long), Err(ShareError::TooLong(max + 4)));
+        assert!(
+            ShareError::TooLong(max + 4)
+                .to_string()
+                .starts_with("the link is too long: must be ≤ 262144, got 262148")
+        );
+        // The largest layout the format allows still makes a readable link.
+        let mut s = Scenario::default();
+        s.controller.kind = ControllerKind::RkhsCustom;
+        s.rkhs.custom.centers = (0..limits::CENTERS.max)
+            .map(|i| {
+                let x = i as f64;
+                [x * 0.123_456_789_012_345, -x / 7.0, x.sqrt() / 3.0]
+            })
+            .collect();
+        round_trip(&s);
     }
 
     #[test]

@@ -1,8 +1,9 @@
 //! Exports and imports, headless (no window, no GPU, no file dialog): what the File menu writes
 //! must read back as what the app holds.
 //!
-//! * The time series CSV parses with a plain split-based reader: the documented header (`t_s`,
-//!   then `<controller>__<quantity>` with SI unit suffixes), one row per history sample, and every
+//! * The time series CSV parses with a plain split-based reader: the comment line (scenario,
+//!   `dt_s`, stride), the documented header (`t_s`, then `<controller>__<quantity>` with SI unit
+//!   suffixes when several runs are shown), one row per history sample, and every
 //!   number equal to the recorded value. Equality is exact, not within a tolerance, because the
 //!   CSV writes each `f64` in its shortest round-trip form.
 //! * Runs whose histories do not align (one restarted) still give one rectangular table, the
@@ -20,11 +21,17 @@ use rkhs_mrac::share;
 use rkhs_mrac::sim::ControllerKind;
 use rkhs_mrac::sim::sample::Sample;
 use rkhs_mrac::ui::file_menu::{self, FileMenu};
-use rkhs_mrac::workbench::{RunControl, RunSpec, ScenarioEdit, Settings, Workbench};
+use rkhs_mrac::workbench::{RunControl, RunId, RunSpec, ScenarioEdit, Settings, Workbench};
 
-/// A tiny CSV reader: header names and rows of cells, nothing quoted.
+/// A tiny CSV reader: the comment line, then header names and rows of cells, nothing quoted.
 fn read_csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let mut lines = text.lines();
+    let comment = lines.next().expect("a comment line");
+    assert!(
+        comment.starts_with("# rkhs-mrac series: scenario=")
+            && comment.contains(", dt_s=0.001, stride="),
+        "{comment}"
+    );
     let header = lines
         .next()
         .expect("a header line")
@@ -209,7 +216,7 @@ fn share_link_restores_the_scenario() {
         share::decode_fragment(url.split_once('#').expect("fragment").1).expect("decodes");
     assert_eq!(&restored, scenario);
     // A native build opens no link.
-    assert!(file_menu::startup_scenario().is_none());
+    assert!(file_menu::startup_link().is_none());
 }
 
 #[test]
@@ -303,5 +310,80 @@ fn the_plots_picture_is_the_screenshot_under_the_plots_in_points() {
         let (picture, what) = file_menu::plots_picture(&shot, rect, 2.0);
         assert_eq!(picture.size, [w, h]);
         assert!(what.contains("whole window"), "{what}");
+    }
+}
+
+/// The app's CSV export and `rkhs-mrac run --series` of the same run are one format written by
+/// one writer: for a single run they are the same bytes — comment line, header and every number —
+/// at any stride. 5 s at 1 ms is 5001 samples, more than the history keeps (4096), so the history
+/// has compacted to stride 2 and the CLI is asked for `--series-every 2`; the adaptation flags of
+/// the skipped steps must then be carried the same way by both (the dead zone is narrow, so the
+/// flags change often).
+#[test]
+fn app_export_and_cli_series_of_the_same_run_are_the_same_bytes() {
+    let mut scenario = rkhs_mrac::sim::Scenario {
+        name: "same run, \"quoted\"".to_owned(),
+        horizon_s: 5.0,
+        ..Default::default()
+    };
+    scenario.outer_loop.dead_zone = 0.02;
+    let settings = Settings {
+        scenario: scenario.clone(),
+        compare: vec![RunSpec::plain(ControllerKind::RkhsCube)],
+        focus: RunId::of(ControllerKind::RkhsCube),
+        playing: false,
+        ..Settings::default()
+    };
+    let mut wb = Workbench::new(settings);
+    assert!(wb.notice().is_none(), "{:?}", wb.notice());
+    wb.apply(RunControl::Step(5.0));
+    let run = &wb.runs()[0];
+    let stride = run.sim.history().expect("a history").stride();
+    assert_eq!(stride, 2, "the history compacted once");
+    let app = series_csv(wb.runs());
+    let adapt = rkhs_mrac::sim::series::column_names()
+        .iter()
+        .position(|n| *n == "adapt")
+        .expect("an adapt column");
+    let flags: std::collections::BTreeSet<&str> = app
+        .lines()
+        .skip(2)
+        .filter_map(|l| l.split(',').nth(adapt))
+        .collect();
+    assert_eq!(flags.len(), 2, "adapt is both 0 and 1 in this run");
+
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export-vs-cli");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("scenario.json");
+    std::fs::write(&file, scenario.to_json_pretty()).expect("write");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rkhs-mrac"))
+        .arg("run")
+        .arg(&file)
+        .args(["--series", "-", "--series-every", "2", "--out"])
+        .arg(dir.join("result.json"))
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let cli = String::from_utf8(out.stdout).expect("UTF-8");
+    assert_eq!(
+        cli.lines().count(),
+        2 + 2501,
+        "comment, header, every 2nd of 5001 samples"
+    );
+    if app != cli {
+        let first = app
+            .lines()
+            .zip(cli.lines())
+            .position(|(a, c)| a != c)
+            .unwrap_or(0);
+        panic!(
+            "line {first} differs:\n  app: {}\n  cli: {}",
+            app.lines().nth(first).unwrap_or(""),
+            cli.lines().nth(first).unwrap_or("")
+        );
     }
 }

@@ -15,7 +15,7 @@
     reason = "a test fails by panicking, with the message"
 )]
 
-use rkhs_mrac::batch::{PointDone, load_sweep_file, run_sweep, run_sweep_to_dir};
+use rkhs_mrac::batch::{SweepEvent, load_sweep_file, run_sweep, run_sweep_to_dir};
 use rkhs_mrac::sim::sweep::{
     IncrementalSweep, METRIC_COLUMNS, STATIC_COLUMNS, SweepBase, SweepPoint, SweepSpec, SweepState,
     summary_header,
@@ -147,13 +147,20 @@ fn every_way_of_running_a_sweep_reproduces_single_runs() {
     let want = single_runs(&points);
     for jobs in [1, 2] {
         let seen = Mutex::new(Vec::new());
-        let got = run_sweep(&spec, jobs, |d: &PointDone<'_>| {
-            seen.lock()
-                .expect("lock")
-                .push((d.point.index, d.points_done, d.steps_done));
+        let started = Mutex::new(Vec::new());
+        let got = run_sweep(&spec, jobs, |e: &SweepEvent<'_>| match e {
+            SweepEvent::Started { point, .. } => started.lock().expect("lock").push(point.index),
+            SweepEvent::Finished(d) => {
+                seen.lock()
+                    .expect("lock")
+                    .push((d.point.index, d.points_done, d.steps_done));
+            }
         })
         .unwrap_or_else(|e| panic!("{jobs} jobs: {e}"));
         assert_same_results(&format!("run_sweep with {jobs} jobs"), &got, &want);
+        let mut started = started.into_inner().expect("lock");
+        started.sort_unstable();
+        assert_eq!(started, [0, 1, 2], "{jobs} jobs: every point starts once");
         let mut seen = seen.into_inner().expect("lock");
         seen.sort_by_key(|s| s.1);
         let indices: BTreeSet<usize> = seen.iter().map(|s| s.0).collect();
@@ -508,18 +515,36 @@ fn summary_csv_parses_back_with_the_documented_columns() {
     );
 
     let header = csv_fields(lines[0]);
-    let mut want = vec!["index", "label", "controller.kind", "inner_loop.dead_zone"];
-    want.extend(METRIC_COLUMNS);
-    want.extend(STATIC_COLUMNS);
+    let mut want: Vec<String> = ["index", "label", "controller.kind", "inner_loop.dead_zone"]
+        .map(str::to_owned)
+        .to_vec();
+    want.extend(
+        METRIC_COLUMNS
+            .iter()
+            .chain(STATIC_COLUMNS)
+            .map(|c| c.name().into_owned()),
+    );
     assert_eq!(header, want);
     assert_eq!(header, summary_header(&spec.axis_paths()));
     let docs = read("docs/sweeps.md");
     for column in METRIC_COLUMNS.iter().chain(STATIC_COLUMNS) {
+        let name = column.name();
         assert!(
-            docs.contains(&format!("`{column}`")),
-            "docs/sweeps.md does not document column {column}"
+            docs.contains(&format!("`{name}`")),
+            "docs/sweeps.md does not document column {name}"
+        );
+        // Every number names its unit: an SI suffix (`_nm`: N·m), `_1` (dimensionless) or `_si` (mixed units).
+        let units = ["_s", "_m", "_mps", "_rad", "_radps", "_n", "_nm", "_1", "_si"];
+        let text = ["finite", "nonfinite_reason"].contains(&column.field);
+        assert!(
+            text || units.iter().any(|u| name.ends_with(u)),
+            "summary column {name} names no unit"
         );
     }
+    assert!(
+        !csv.contains(",-0,") && !csv.contains(",-0\n"),
+        "no -0 cell:\n{csv}"
+    );
 
     // Every §13 field has a column (3-vectors as _x/_y/_z).
     let finite = results
@@ -540,16 +565,23 @@ fn summary_csv_parses_back_with_the_documented_columns() {
     ] {
         let value = value.expect("serialises");
         for key in value.as_object().expect("an object").keys() {
-            let covered =
-                columns.contains(&key.as_str()) || columns.contains(&format!("{key}_x").as_str());
+            let covered = columns
+                .iter()
+                .any(|c| c.field == key || c.field == format!("{key}_x"));
             assert!(covered, "{what}.{key} has no summary column");
         }
     }
 
-    let col = |name: &str| {
+    // Columns by the §13 field they read (their names carry a unit suffix).
+    let col = |field: &str| {
+        let name = METRIC_COLUMNS
+            .iter()
+            .chain(STATIC_COLUMNS)
+            .find(|c| c.field == field)
+            .map_or_else(|| field.to_owned(), |c| c.name().into_owned());
         header
             .iter()
-            .position(|h| h == name)
+            .position(|h| *h == name)
             .unwrap_or_else(|| panic!("no column {name}"))
     };
     let mut diverged_rows = 0;

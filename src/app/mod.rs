@@ -17,7 +17,7 @@ use crate::egui;
 use crate::sim::StaticDiagnostics;
 use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
 use crate::ui::controls::{ControlsContext, controls_ui};
-use crate::ui::file_menu::{FileMenu, startup_scenario};
+use crate::ui::file_menu::{FileMenu, startup_link};
 use crate::ui::notice::notice_ui;
 use crate::ui::power_map::{PowerMapState, power_map_window};
 use crate::ui::view3d::{CenterInteraction, ViewCameras, position_view_ui, velocity_view_ui};
@@ -86,17 +86,26 @@ impl RkhsMracApp {
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             crate::render::install(rs);
         }
-        let persisted: Persisted = cc
+        // Decoded here rather than with `eframe::get_value`, which drops the reason a save
+        // cannot be read; the user gets it in a notice.
+        let saved = cc
             .storage
             .filter(|_| !options.fresh)
-            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
-            .unwrap_or_default();
+            .and_then(|s| s.get_string(eframe::APP_KEY))
+            .map(|text| ron::from_str::<Persisted>(&text).map_err(|e| e.to_string()));
+        let (persisted, unreadable) = match saved {
+            Some(Ok(persisted)) => (persisted, None),
+            Some(Err(why)) => (Persisted::default(), Some(why)),
+            None => (Persisted::default(), None),
+        };
         let mut app = Self::with_persisted(persisted);
-        // A shared link's scenario takes precedence over the saved one.
-        match startup_scenario() {
-            Some(Ok(scenario)) => app.apply(RunControl::LoadScenario(Box::new(scenario))),
-            Some(Err(e)) => log::warn!("the shared link's scenario is unusable: {e}"),
-            None => {}
+        if let Some(why) = unreadable {
+            app.workbench.note_unreadable_settings(&why);
+        }
+        // A shared link's scenario takes precedence over the saved one; an unusable link leaves
+        // a notice that says why.
+        if let Some(fragment) = startup_link() {
+            app.apply(RunControl::LoadLink(fragment));
         }
         if let Some(x) = options.speed {
             app.apply(RunControl::SetSpeed(x));

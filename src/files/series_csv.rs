@@ -1,24 +1,21 @@
 //! The time series CSV of the app's runs: every run's recorded samples side by side, joined on
-//! the sample time. The columns of one run are the core's ([`crate::sim::series`]); this module
-//! only prefixes them with the run's id and joins the runs.
+//! the sample time. The format — comment line, columns, numbers — is the core's
+//! ([`crate::sim::series`]), written by the same writer as `rkhs-mrac run --series`; this module
+//! only names each run's columns (its id) and hands the histories over.
 
 use crate::sim::sample::Sample;
-use crate::sim::series;
+use crate::sim::series::{self, RunColumns};
 use crate::workbench::{Run, RunId};
-use std::fmt::Write as _;
 
 /// The quantities written for each run, defined once in the core.
 pub use crate::sim::series::{Column, RUN_COLUMNS};
 
 /// The header of [`series_csv`]: `t_s`, then `<run id>__<column>` for every run and
-/// [`RUN_COLUMNS`] entry (`mrac__e_norm`, `rkhs_cube__r_x_m`, …).
+/// [`RUN_COLUMNS`] entry (`mrac__e_norm`, `rkhs_cube__r_x_m`, …) — the bare column names when one
+/// run is shown, exactly as `rkhs-mrac run --series` writes them ([`series::header_names`]).
 pub fn series_columns(runs: &[Run]) -> Vec<String> {
-    let mut names = vec!["t_s".to_owned()];
-    for run in runs {
-        let prefix = column_prefix(&run.id());
-        names.extend(RUN_COLUMNS.iter().map(|c| format!("{prefix}__{}", c.name)));
-    }
-    names
+    let prefixes = column_prefixes(runs);
+    series::header_names(&run_columns(runs, &prefixes))
 }
 
 /// A run's id as a column-name prefix: letters, digits and `_` (a label's other characters become
@@ -30,45 +27,44 @@ fn column_prefix(id: &RunId) -> String {
         .collect()
 }
 
-/// The downsampled histories of `runs` as one CSV table: the header line first, then one row
-/// per sample time, oldest first; comma separated, nothing quoted (names and numbers only).
+fn column_prefixes(runs: &[Run]) -> Vec<String> {
+    runs.iter().map(|r| column_prefix(&r.id())).collect()
+}
+
+/// Each run's column prefix and the stride of its history.
+fn run_columns<'a>(runs: &[Run], prefixes: &'a [String]) -> Vec<RunColumns<'a>> {
+    runs.iter()
+        .zip(prefixes)
+        .map(|(r, label)| RunColumns {
+            label,
+            stride: r.sim.history().map_or(1, |h| h.stride()),
+        })
+        .collect()
+}
+
+/// The downsampled histories of `runs` as one CSV table, written by the core's series writer
+/// ([`series::write_joined`]): the same comment line, header and numbers as
+/// `rkhs-mrac run --series` of the same run at the same stride.
 ///
 /// Design: the runs are joined on the exact sample time `t_s`. Every run of a workbench
 /// integrates the same `dt_s` grid from its own `t = 0` and its history keeps the same steps, so
-/// in the usual case every row is complete and there is one row per sample. When the histories
-/// do not align — a run diverged earlier, or was restarted and has a finer stride than the others
-/// — the table has a row for every time any run sampled, and a run without a sample at that time
-/// leaves its cells empty (a plain reader sees empty fields, a dataframe reader missing values).
-/// One shape for every case keeps the columns the same for every reader.
-///
-/// Numbers are written in Rust's shortest round-trip form, so they parse back to the identical
-/// `f64`.
+/// in the usual case every row is complete. When the histories do not align — a run diverged
+/// earlier, or was restarted and has a finer stride than the others — the table has a row for
+/// every time any run sampled, and a run without a sample at that time leaves its cells empty.
+/// The history is bounded (`DEFAULT_CAPACITY` samples per run), so the table is built in memory
+/// for the file dialog or the browser download.
 pub fn series_csv(runs: &[Run]) -> String {
-    let histories: Vec<&[Sample]> = runs.iter().map(|r| r.sim.samples()).collect();
-    let rows: usize = histories.iter().map(|h| h.len()).max().unwrap_or(0);
-    let mut out = String::with_capacity((rows + 1) * (1 + runs.len() * RUN_COLUMNS.len()) * 12);
-    out.push_str(&series_columns(runs).join(","));
-    out.push('\n');
-    let mut next = vec![0usize; histories.len()];
-    loop {
-        let t = histories
-            .iter()
-            .zip(&next)
-            .filter_map(|(h, &i)| h.get(i).map(|s| s.t_s))
-            .min_by(f64::total_cmp);
-        let Some(t) = t else { break };
-        // Writing to a String cannot fail.
-        let _ = write!(out, "{t}");
-        for (h, i) in histories.iter().zip(next.iter_mut()) {
-            match h.get(*i) {
-                Some(s) if s.t_s.total_cmp(&t).is_eq() => {
-                    series::write_run_cells(&mut out, s);
-                    *i += 1;
-                }
-                _ => out.extend(std::iter::repeat_n(',', RUN_COLUMNS.len())),
-            }
-        }
-        out.push('\n');
-    }
-    out
+    let prefixes = column_prefixes(runs);
+    let columns = run_columns(runs, &prefixes);
+    let tables: Vec<(RunColumns<'_>, &[Sample])> = columns
+        .iter()
+        .zip(runs)
+        .map(|(c, r)| (*c, r.sim.samples()))
+        .collect();
+    let (name, dt_s) = runs.first().map_or(("", 0.0), |r| {
+        (r.sim.scenario().name.as_str(), r.sim.dt_s())
+    });
+    // Writing to a Vec cannot fail.
+    let bytes = series::write_joined(Vec::new(), name, dt_s, &tables).unwrap_or_default();
+    String::from_utf8_lossy(&bytes).into_owned()
 }

@@ -9,59 +9,10 @@
 //! as many as the state had centres at that step (online growth adds centres, SPEC §22).
 
 use super::closed_loop::{Signals, StateLayout};
-use super::sample::Sample;
+use super::sample::{PendingFlags, Sample};
 
 /// Default number of samples kept.
 pub const DEFAULT_CAPACITY: usize = 4096;
-
-/// Flags of the steps since the last kept sample, OR-ed so that downsampling loses no burst.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-struct PendingFlags {
-    outer_adapting: bool,
-    inner_adapting: bool,
-    thrust_saturated: bool,
-    torque_saturated: bool,
-}
-
-impl PendingFlags {
-    fn of_signals(s: &Signals) -> Self {
-        Self {
-            outer_adapting: s.outer_adapting,
-            inner_adapting: s.inner_adapting,
-            thrust_saturated: s.thrust_saturated,
-            torque_saturated: s.torque_saturated,
-        }
-    }
-
-    fn of_sample(s: &Sample) -> Self {
-        Self {
-            outer_adapting: s.outer_adapting,
-            inner_adapting: s.inner_adapting,
-            thrust_saturated: s.thrust_saturated,
-            torque_saturated: s.torque_saturated,
-        }
-    }
-
-    fn absorb(&mut self, other: Self) {
-        self.outer_adapting |= other.outer_adapting;
-        self.inner_adapting |= other.inner_adapting;
-        self.thrust_saturated |= other.thrust_saturated;
-        self.torque_saturated |= other.torque_saturated;
-    }
-
-    /// `sample` with these flags, which are then cleared.
-    fn stamp(&mut self, sample: &Sample) -> Sample {
-        let stamped = Sample {
-            outer_adapting: self.outer_adapting,
-            inner_adapting: self.inner_adapting,
-            thrust_saturated: self.thrust_saturated,
-            torque_saturated: self.torque_saturated,
-            ..*sample
-        };
-        *self = Self::default();
-        stamped
-    }
-}
 
 /// The downsampled history of one simulation.
 #[derive(Debug, Clone)]
@@ -74,6 +25,7 @@ pub struct History {
     weight_starts: Vec<usize>,
     stride: u64,
     capacity: usize,
+    /// Flags of the steps since the last kept sample.
     pending: PendingFlags,
 }
 
@@ -123,8 +75,8 @@ impl History {
         if !k.is_multiple_of(self.stride) {
             return;
         }
-        let sample = self.pending.stamp(&Sample::of(k, x, s, layout));
-        self.samples.push(sample);
+        self.samples
+            .push(self.pending.stamp(Sample::of(k, x, s, layout)));
         self.weights
             .extend(layout.kernel_weight_norms(x).map(|w| w as f32));
         self.weight_starts.push(self.weights.len());
@@ -142,11 +94,12 @@ impl History {
         kept_starts.push(0);
         let mut carry = PendingFlags::default();
         for (i, s) in self.samples.iter().enumerate() {
-            carry.absorb(PendingFlags::of_sample(s));
             if s.step.is_multiple_of(stride) {
-                kept.push(carry.stamp(s));
+                kept.push(carry.stamp(*s));
                 kept_weights.extend_from_slice(self.center_weights(i));
                 kept_starts.push(kept_weights.len());
+            } else {
+                carry.absorb(PendingFlags::of_sample(s));
             }
         }
         self.pending.absorb(carry);

@@ -14,6 +14,7 @@
 
 pub mod actuators;
 pub mod closed_loop;
+pub mod csv_text;
 pub mod disturbance;
 pub mod growth;
 pub mod history;
@@ -21,6 +22,7 @@ pub mod inner_loop;
 pub mod integrator;
 pub mod json;
 pub mod kinematics;
+pub mod limits;
 pub mod lyapunov;
 pub mod metrics;
 pub mod outer_loop;
@@ -36,6 +38,6 @@ pub mod thrust;
 pub mod trajectory;
 
 pub use metrics::{Metrics, StaticDiagnostics};
-pub use result::{RunResult, run};
+pub use result::{RunResult, run, run_while};
 pub use scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
 pub use simulation::{Applied, ChangeError, DeadZones, Prepared, Simulation, Status};

@@ -4,6 +4,7 @@ use super::metrics::{Metrics, StaticDiagnostics};
 use super::scenario::{Scenario, ScenarioError};
 use super::simulation::Simulation;
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 
 /// `{"scenario_file", "scenario", "static", "metrics"}` (SPEC §13).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,20 +57,37 @@ impl RunResult {
 pub fn run(
     scenario: Scenario,
     scenario_file: &str,
-    mut clock: impl FnMut() -> f64,
+    clock: impl FnMut() -> f64,
     mut on_sample: impl FnMut(&Simulation),
 ) -> Result<RunResult, ScenarioError> {
+    let finished = run_while(scenario, scenario_file, clock, |sim| {
+        on_sample(sim);
+        ControlFlow::Continue(())
+    })?;
+    finished.ok_or_else(|| ScenarioError::new(".", "the run was stopped"))
+}
+
+/// [`run`], where `on_sample` may end the run early by returning `ControlFlow::Break` (its
+/// reader went away, its file cannot be written): then there is no result, `Ok(None)`.
+pub fn run_while(
+    scenario: Scenario,
+    scenario_file: &str,
+    mut clock: impl FnMut() -> f64,
+    mut on_sample: impl FnMut(&Simulation) -> ControlFlow<()>,
+) -> Result<Option<RunResult>, ScenarioError> {
     let mut sim = Simulation::new(scenario)?;
     // Computed (and cached) before the clock starts: only the integration loop is timed.
     sim.static_diagnostics();
     let start = clock();
-    on_sample(&sim);
+    if on_sample(&sim).is_break() {
+        return Ok(None);
+    }
     while sim.status().is_running() {
         sim.step();
-        if !sim.status().is_diverged() {
-            on_sample(&sim);
+        if !sim.status().is_diverged() && on_sample(&sim).is_break() {
+            return Ok(None);
         }
     }
     let wall = clock() - start;
-    RunResult::from_simulation(&mut sim, scenario_file, wall)
+    RunResult::from_simulation(&mut sim, scenario_file, wall).map(Some)
 }

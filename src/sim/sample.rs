@@ -107,3 +107,61 @@ impl Sample {
         }
     }
 }
+
+/// The flags of the steps since the last kept sample of a thinned series (a history, a
+/// `--series-every` table), OR-ed: a kept sample says whether adaptation ran or an actuator
+/// saturated at *any* of those steps, so a burst shorter than the stride is never lost. Every
+/// thinning in the crate goes through this, so the app's export and the CLI's series of the same
+/// run agree at any stride.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PendingFlags {
+    outer_adapting: bool,
+    inner_adapting: bool,
+    thrust_saturated: bool,
+    torque_saturated: bool,
+}
+
+impl PendingFlags {
+    /// The flags of one evaluation of `F(t_k, x_k)`.
+    pub fn of_signals(s: &Signals) -> Self {
+        Self {
+            outer_adapting: s.outer_adapting,
+            inner_adapting: s.inner_adapting,
+            thrust_saturated: s.thrust_saturated,
+            torque_saturated: s.torque_saturated,
+        }
+    }
+
+    /// The flags a sample carries (e.g. one dropped in a compaction).
+    pub fn of_sample(s: &Sample) -> Self {
+        Self {
+            outer_adapting: s.outer_adapting,
+            inner_adapting: s.inner_adapting,
+            thrust_saturated: s.thrust_saturated,
+            torque_saturated: s.torque_saturated,
+        }
+    }
+
+    /// Notes the flags of another step or pending set.
+    pub fn absorb(&mut self, other: Self) {
+        self.outer_adapting |= other.outer_adapting;
+        self.inner_adapting |= other.inner_adapting;
+        self.thrust_saturated |= other.thrust_saturated;
+        self.torque_saturated |= other.torque_saturated;
+    }
+
+    /// `sample` with the flags of every step since the last kept sample (its own included), and
+    /// a fresh start for the next one.
+    pub fn stamp(&mut self, sample: Sample) -> Sample {
+        self.absorb(Self::of_sample(&sample));
+        let stamped = Sample {
+            outer_adapting: self.outer_adapting,
+            inner_adapting: self.inner_adapting,
+            thrust_saturated: self.thrust_saturated,
+            torque_saturated: self.torque_saturated,
+            ..sample
+        };
+        *self = Self::default();
+        stamped
+    }
+}

@@ -1,16 +1,39 @@
 //! The time series of a run: its columns, defined once — name (SI unit suffix), unit, meaning and
-//! how the value is read from a [`Sample`] — and written as CSV, one row per sample. The CLI's
-//! `--series` file and the app's CSV export both use these columns.
+//! how the value is read from a [`Sample`] — and the one writer of the series CSV, which the CLI's
+//! `--series` file and the app's CSV export both use ([`SeriesWriter`], [`write_joined`]).
 //!
 //! `e_norm` is `‖e‖` of the 6-state error (m and m/s mixed, as in SPEC §6.5); `adapt`, `adapt_rot`
-//! are 1 when the outer/inner adaptation is on; `norm_*` are Frobenius norms of the gains. The
-//! SPEC v2 columns follow: the learned disturbance `fhat_n_*` and `fhat_rot_*` of SPEC §23 (with
-//! the unit suffix of this table: `fhat_n_x_n`, `fhat_rot_x_nm`) beside the injected one, the
-//! delivered thrust and torque and the clamp flags of §21, and `n_centers` (§22).
-//! Numbers are written in Rust's shortest round-trip form (they parse back to the same `f64`).
+//! are 1 when the outer/inner adaptation ran at some step since the previous row; `norm_*` are
+//! Frobenius norms of the gains. The SPEC v2 columns follow: the learned disturbance `fhat_n_*`
+//! and `fhat_rot_*` of SPEC §23 (with the unit suffix of this table: `fhat_n_x_n`,
+//! `fhat_rot_x_nm`) beside the injected one, the delivered thrust and torque and the clamp flags
+//! of §21, and `n_centers` (§22).
+//!
+//! # File layout
+//!
+//! ```text
+//! # rkhs-mrac series: scenario="sine__rkhs_cube", dt_s=0.001, stride=1, controller=rkhs_cube
+//! t_s,e_norm,e_rot_norm_radps,r_x_m,…
+//! 0,0,0,0,…
+//! ```
+//!
+//! * one comment line: the scenario name (a JSON string), the step `dt_s`, the stride (steps
+//!   between rows; per run, `stride=mrac:2 rkhs_cube:4`, when the runs differ) and the controller(s);
+//! * the header: `t_s`, then [`RUN_COLUMNS`] per run — bare for a table of one run, prefixed
+//!   `<controller>__` (`mrac__e_norm`) when the table holds several;
+//! * one row per sample; numbers as [`Number`] (exact round trip, no `-0`); an empty cell where a
+//!   run has no sample at that time.
+//!
+//! Readers: pandas `pd.read_csv(path, comment="#")`; MATLAB `readtable(path, "CommentStyle", "#")`;
+//! numpy `np.genfromtxt(path, delimiter=",", names=True, skip_header=1)`.
+//!
+//! Rows are written one at a time to any [`Write`]r (a `BufWriter` of a file or of stdout): a table
+//! is never held in memory.
 
+use super::csv_text::Number;
 use super::sample::Sample;
-use std::fmt::Write;
+use std::fmt::Write as _;
+use std::io::{self, Write};
 
 /// The unit of a column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -316,25 +339,160 @@ pub fn column_names() -> Vec<&'static str> {
     columns().map(|c| c.name).collect()
 }
 
-/// The header line of a single-run table (with a trailing newline).
-pub fn header() -> String {
-    let mut h = column_names().join(",");
-    h.push('\n');
-    h
+/// One run's part of a series table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunColumns<'a> {
+    /// The controller (`rkhs_cube`): the run's column prefix when the table holds several runs.
+    pub label: &'a str,
+    /// Steps between the run's rows.
+    pub stride: u64,
 }
 
-/// Appends the row of `sample` to a single-run table.
-pub fn write_row(out: &mut String, sample: &Sample) {
-    // Writing to a String cannot fail.
-    let _ = write!(out, "{}", (TIME.value)(sample));
-    write_run_cells(out, sample);
-    out.push('\n');
-}
-
-/// Appends `,value` for every [`RUN_COLUMNS`] entry of `sample` (a run's part of a row).
-pub fn write_run_cells(out: &mut String, sample: &Sample) {
-    for c in RUN_COLUMNS {
-        // Writing to a String cannot fail.
-        let _ = write!(out, ",{}", (c.value)(sample));
+/// The header names: `t_s`, then every [`RUN_COLUMNS`] name of every run, prefixed
+/// `<label>__` when there is more than one run.
+pub fn header_names(runs: &[RunColumns<'_>]) -> Vec<String> {
+    let mut names = vec![TIME.name.to_owned()];
+    for run in runs {
+        names.extend(RUN_COLUMNS.iter().map(|c| match runs.len() {
+            1 => c.name.to_owned(),
+            _ => format!("{}__{}", run.label, c.name),
+        }));
     }
+    names
+}
+
+/// The comment line, without its line break:
+/// `# rkhs-mrac series: scenario="…", dt_s=0.001, stride=1, controller=rkhs_cube`.
+pub fn comment_line(scenario_name: &str, dt_s: f64, runs: &[RunColumns<'_>]) -> String {
+    // A JSON string: quotes, line breaks and control characters of the name are escaped, so the
+    // comment stays one line.
+    let name = serde_json::Value::String(scenario_name.to_owned()).to_string();
+    let same_stride = runs.windows(2).all(|w| w[0].stride == w[1].stride);
+    let stride = match runs {
+        [first, ..] if same_stride => first.stride.to_string(),
+        _ => runs
+            .iter()
+            .map(|r| format!("{}:{}", r.label, r.stride))
+            .collect::<Vec<_>>()
+            .join(" "),
+    };
+    let labels: Vec<&str> = runs.iter().map(|r| r.label).collect();
+    let key = if runs.len() == 1 {
+        "controller"
+    } else {
+        "controllers"
+    };
+    format!(
+        "# rkhs-mrac series: scenario={name}, dt_s={}, stride={stride}, {key}={}",
+        Number(dt_s),
+        labels.join(" ")
+    )
+}
+
+/// Writes a series table row by row (see the module documentation for the layout).
+#[derive(Debug)]
+pub struct SeriesWriter<W: Write> {
+    out: W,
+    n_runs: usize,
+    line: String,
+}
+
+impl<W: Write> SeriesWriter<W> {
+    /// Writes the comment line and the header of a table of `runs` of the scenario named
+    /// `scenario_name`, integrated at `dt_s`.
+    pub fn new(
+        mut out: W,
+        scenario_name: &str,
+        dt_s: f64,
+        runs: &[RunColumns<'_>],
+    ) -> io::Result<Self> {
+        let mut head = comment_line(scenario_name, dt_s, runs);
+        head.push('\n');
+        head.push_str(&header_names(runs).join(","));
+        head.push('\n');
+        out.write_all(head.as_bytes())?;
+        Ok(Self {
+            out,
+            n_runs: runs.len(),
+            line: String::new(),
+        })
+    }
+
+    /// Writes the row of time `t_s`: for run `i` the cells of `samples[i]`, empty cells where it is
+    /// `None` (or missing).
+    pub fn row(&mut self, t_s: f64, samples: &[Option<&Sample>]) -> io::Result<()> {
+        self.line.clear();
+        // Writing to a String cannot fail.
+        let _ = write!(self.line, "{}", Number(t_s));
+        for i in 0..self.n_runs {
+            match samples.get(i).copied().flatten() {
+                Some(s) => {
+                    for c in RUN_COLUMNS {
+                        let _ = write!(self.line, ",{}", Number((c.value)(s)));
+                    }
+                }
+                None => self
+                    .line
+                    .extend(std::iter::repeat_n(',', RUN_COLUMNS.len())),
+            }
+        }
+        self.line.push('\n');
+        self.out.write_all(self.line.as_bytes())
+    }
+
+    /// The row of one run's sample (a table of one run).
+    pub fn sample(&mut self, sample: &Sample) -> io::Result<()> {
+        self.row(sample.t_s, &[Some(sample)])
+    }
+
+    /// The destination (e.g. to classify a write error).
+    pub fn get_ref(&self) -> &W {
+        &self.out
+    }
+
+    /// Flushes and returns the destination.
+    pub fn finish(mut self) -> io::Result<W> {
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+/// Writes the recorded samples of several runs as one table, joined on the exact sample time.
+///
+/// Design: every run of a workbench integrates the same `dt_s` grid from its own `t = 0` and its
+/// history keeps the same steps, so in the usual case every row is complete and there is one row
+/// per sample. When the histories do not align — a run diverged earlier, or was restarted and has
+/// a finer stride than the others — the table has a row for every time any run sampled, and a
+/// run without a sample at that time leaves its cells empty (a plain reader sees empty fields, a
+/// dataframe reader missing values). One shape for every case keeps the columns the same.
+pub fn write_joined<W: Write>(
+    out: W,
+    scenario_name: &str,
+    dt_s: f64,
+    runs: &[(RunColumns<'_>, &[Sample])],
+) -> io::Result<W> {
+    let columns: Vec<RunColumns<'_>> = runs.iter().map(|(c, _)| *c).collect();
+    let mut writer = SeriesWriter::new(out, scenario_name, dt_s, &columns)?;
+    let mut next = vec![0usize; runs.len()];
+    let mut cells: Vec<Option<&Sample>> = Vec::with_capacity(runs.len());
+    loop {
+        let t = runs
+            .iter()
+            .zip(&next)
+            .filter_map(|((_, h), &i)| h.get(i).map(|s| s.t_s))
+            .min_by(f64::total_cmp);
+        let Some(t) = t else { break };
+        cells.clear();
+        for ((_, h), i) in runs.iter().zip(next.iter_mut()) {
+            match h.get(*i) {
+                Some(s) if s.t_s.total_cmp(&t).is_eq() => {
+                    cells.push(Some(s));
+                    *i += 1;
+                }
+                _ => cells.push(None),
+            }
+        }
+        writer.row(t, &cells)?;
+    }
+    writer.finish()
 }

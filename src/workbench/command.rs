@@ -111,6 +111,9 @@ pub enum RunControl {
     ApplyPreset(Preset),
     /// Replace the edited scenario (an import), restarting every run.
     LoadScenario(Box<Scenario>),
+    /// Load the scenario of a shared link's fragment (`#s1=…`); a link that cannot be used
+    /// changes nothing and leaves a warning that says why.
+    LoadLink(String),
     /// Move centre `index` of the focused run to `position` [m/s] (live; the run's layout becomes
     /// custom).
     MoveCenter {

@@ -151,7 +151,11 @@ impl Workbench {
                     .adopt(preset.setup_from(&self.settings.scenario));
                 self.restart_all("preset applied; runs restarted");
             }
-            RunControl::LoadScenario(scenario) => self.load_scenario(*scenario),
+            RunControl::LoadScenario(scenario) => self.load_scenario(*scenario, "scenario loaded"),
+            RunControl::LoadLink(fragment) => match crate::share::decode_fragment(&fragment) {
+                Ok(scenario) => self.load_scenario(scenario, "shared link loaded"),
+                Err(e) => self.warn(format!("the shared link was not used: {e}")),
+            },
             RunControl::MoveCenter { index, position } => self.move_center(index, position),
         }
     }
@@ -206,14 +210,24 @@ impl Workbench {
         }
     }
 
-    fn load_scenario(&mut self, scenario: Scenario) {
+    /// Replaces the edited scenario and restarts every run; a scenario a run refuses changes
+    /// nothing. `what` names the source in the notice ("scenario loaded", "shared link loaded").
+    fn load_scenario(&mut self, scenario: Scenario, what: &str) {
         let old = std::mem::replace(&mut self.settings.scenario, scenario);
         if let Err(e) = self.rebuild_runs() {
             self.settings.scenario = old;
             self.warn(format!("scenario refused: {e}"));
         } else {
-            self.notice = Some(Notice::info("scenario loaded; runs restarted"));
+            self.notice = Some(Notice::info(format!("{what}; runs restarted")));
         }
+    }
+
+    /// Reports saved settings that could not be read at all (`why`: the decoder's message); the
+    /// runs keep the defaults they were built from.
+    pub fn note_unreadable_settings(&mut self, why: &str) {
+        self.warn(format!(
+            "the saved settings could not be read ({why}); defaults restored"
+        ));
     }
 
     /// Applies a new edited scenario to every run: live where possible, restarting the runs whose

@@ -3,6 +3,7 @@
 
 use super::RkhsTerm;
 use super::gram::{min_separation, symmetric_spectrum};
+use crate::limits;
 use crate::scenario::DiagnosticsConfig;
 use crate::trajectory::Trajectory;
 use nalgebra::{DMatrix, Vector3};
@@ -30,19 +31,21 @@ pub struct VelocityDomain {
 impl VelocityDomain {
     /// Samples the user velocity curve and the grid of its bounding box (SPEC eq. 7.8).
     pub fn sample(trajectory: &Trajectory, config: &DiagnosticsConfig) -> Self {
-        let m = config.curve_samples.max(1) as usize;
+        // A validated scenario is within the limits; a configuration built in code is clamped to
+        // them rather than allowed to allocate without bound.
+        let m = (config.curve_samples.max(1) as usize).min(limits::CURVE_SAMPLES.max_usize());
         let curve: Vec<Vector3<f64>> = trajectory
             .over_one_period(m)
             .take(m)
             .map(|p| p.velocity_mps)
             .collect();
-        let mut box_lo = curve[0];
-        let mut box_hi = curve[0];
+        let first = curve.first().copied().unwrap_or_else(Vector3::zeros);
+        let (mut box_lo, mut box_hi) = (first, first);
         for v in &curve {
             box_lo = box_lo.inf(v);
             box_hi = box_hi.sup(v);
         }
-        let g = config.grid_per_axis.max(1) as usize;
+        let g = (config.grid_per_axis.max(1) as usize).min(limits::GRID_PER_AXIS.max_usize());
         let axis = |lo: f64, hi: f64, i: usize| {
             if g == 1 {
                 lo

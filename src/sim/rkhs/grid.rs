@@ -38,15 +38,25 @@ impl CenterGrid {
             lo = lo.inf(c);
             hi = hi.sup(c);
         }
-        if !(lo.iter().chain(hi.iter()).all(|x| x.is_finite())) {
+        let extent = hi - lo;
+        // Finite corners can still be an infinite extent apart (±1e300).
+        if !(lo
+            .iter()
+            .chain(hi.iter())
+            .chain(extent.iter())
+            .all(|x| x.is_finite()))
+        {
             return None;
         }
-        let extent = hi - lo;
         let mut cell = length_scale;
+        // Counted in f64 until they fit: an extent of 1e300 cells of ℓ = 1e-300 must not wrap
+        // a usize. The loop ends: `cell` doubles until the cells number at most 8 N (at worst
+        // after some 2000 doublings, when each dimension is one cell).
+        let max_cells = (MAX_CELLS_PER_CENTER * centers.len()) as f64;
         let dims = loop {
-            let dims = [0, 1, 2].map(|k| (extent[k] / cell).floor() as usize + 1);
-            if dims.iter().product::<usize>() <= MAX_CELLS_PER_CENTER * centers.len() {
-                break dims;
+            let dims = [0, 1, 2].map(|k| (extent[k] / cell).floor() + 1.0);
+            if dims.iter().product::<f64>() <= max_cells {
+                break dims.map(|d| d as usize);
             }
             cell *= 2.0;
         };

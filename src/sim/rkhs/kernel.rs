@@ -64,9 +64,14 @@ impl Kernel {
     /// * Gaussian: `exp(−(σ·σ))`
     /// * inverse multiquadric: `1/√(1 + σ·σ)`
     ///
-    /// All are positive definite on R³ with `W(0) = 1`.
+    /// All are positive definite on R³ with `W(0) = 1`. The Wendland kernels return exactly `0`
+    /// for every `σ ≥ 1`, also `σ = ∞` (centres 1e300 apart), where the polynomial factor would
+    /// otherwise make `0 · ∞ = NaN`; a NaN `σ` still gives NaN.
     #[inline]
     pub fn value(self, sigma: f64) -> f64 {
+        if sigma >= 1.0 && self.is_compactly_supported() {
+            return 0.0;
+        }
         let t = || (1.0 - sigma).max(0.0);
         match self {
             Self::Wendland31 => {
@@ -123,6 +128,15 @@ mod tests {
                     k.as_str()
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_wendlands_are_zero_at_infinity_not_nan() {
+        for k in Kernel::ALL.into_iter().filter(|k| k.is_compactly_supported()) {
+            assert_eq!(k.value(f64::INFINITY), 0.0, "{}", k.as_str());
+            assert_eq!(k.value(1e300), 0.0, "{}", k.as_str());
+            assert!(k.value(f64::NAN).is_nan(), "{}", k.as_str());
         }
     }
 

@@ -25,9 +25,10 @@ use grid::CenterGrid;
 use kernel::Kernel;
 use nalgebra::{DVector, Vector3};
 
-/// Largest number of centres supported. `K⁻¹` is dense (`N²` doubles: 32 MB at 2000) and its
-/// Cholesky inverse costs `O(N³)` at start-up and after every centre move (≈1 s at 2000 here).
-pub const MAX_CENTERS: usize = 2000;
+/// Largest number of centres supported ([`crate::limits::CENTERS`]): `K⁻¹` is dense (`N²`
+/// doubles: 32 MB at 2000) and its Cholesky inverse costs `O(N³)` at start-up and after every
+/// centre move (≈1 s at 2000 here).
+pub const MAX_CENTERS: usize = crate::limits::CENTERS.max as usize;
 
 /// One entry of `k(v)` that can be nonzero: centre index and kernel value.
 #[derive(Debug, Clone, Copy, PartialEq)]

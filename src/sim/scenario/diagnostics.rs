@@ -2,6 +2,7 @@
 
 use super::ScenarioError;
 use super::checks::{at_least_one, field};
+use crate::limits;
 use serde::{Deserialize, Serialize};
 
 /// Domain sampling for the §7.5 diagnostics.
@@ -24,9 +25,15 @@ impl Default for DiagnosticsConfig {
 }
 
 impl DiagnosticsConfig {
-    /// At least one grid point per axis and one curve sample; `at` is the block's path.
+    /// At least one grid point per axis and one curve sample, at most [`limits::GRID_PER_AXIS`]
+    /// and [`limits::CURVE_SAMPLES`]; `at` is the block's path. (Their product with the number of
+    /// centres is the scenario's check.)
     pub fn validate(&self, at: &str) -> Result<(), ScenarioError> {
-        at_least_one(&field(at, "grid_per_axis"), self.grid_per_axis)?;
-        at_least_one(&field(at, "curve_samples"), self.curve_samples)
+        let grid = field(at, "grid_per_axis");
+        at_least_one(&grid, self.grid_per_axis)?;
+        limits::GRID_PER_AXIS.check(&grid, u64::from(self.grid_per_axis))?;
+        let curve = field(at, "curve_samples");
+        at_least_one(&curve, self.curve_samples)?;
+        limits::CURVE_SAMPLES.check(&curve, u64::from(self.curve_samples))
     }
 }

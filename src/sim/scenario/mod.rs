@@ -49,11 +49,20 @@ pub use plant::PlantConfig;
 pub use rkhs::{CubeConfig, CustomConfig, RkhsConfig, TorusConfig};
 pub use trajectory::{TrajectoryConfig, TrajectoryKind};
 
+use super::limits;
 use checks::positive;
 use serde::{Deserialize, Serialize};
 
-/// Largest number of integration steps a scenario may ask for (`horizon_s / dt_s`).
-pub const MAX_STEPS: u64 = 100_000_000;
+/// Largest number of integration steps a scenario may ask for (`horizon_s / dt_s`; the bound is
+/// [`limits::STEPS`]).
+pub const MAX_STEPS: u64 = limits::STEPS.max;
+
+/// The default scenario as a document: which fields are blocks (objects). Computed once per
+/// process; it depends on nothing but the format.
+fn block_template() -> &'static serde_json::Value {
+    static TEMPLATE: std::sync::OnceLock<serde_json::Value> = std::sync::OnceLock::new();
+    TEMPLATE.get_or_init(|| serde_json::to_value(Scenario::default()).unwrap_or_default())
+}
 
 /// One complete experiment: plant, reference trajectory, disturbance, controller and run length.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -112,6 +121,10 @@ impl Scenario {
     /// malformed text, its line and column.
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
         let scenario: Self = parse::from_text(text)?;
+        // The text parsed as a scenario, so it parses as a document.
+        let doc: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| ScenarioError::new(".", e.to_string()))?;
+        parse::blocks_are_objects(&doc, block_template(), "")?;
         scenario.validate()?;
         Ok(scenario)
     }
@@ -119,6 +132,7 @@ impl Scenario {
     /// Reads and validates a scenario document built in memory (a merged share link, a sweep
     /// point); an error names the field (there is no text position to give).
     pub fn from_value(value: serde_json::Value) -> Result<Self, ScenarioError> {
+        parse::blocks_are_objects(&value, block_template(), "")?;
         let scenario: Self = parse::from_value(value)?;
         scenario.validate()?;
         Ok(scenario)
@@ -147,7 +161,8 @@ impl Scenario {
         self.rkhs.validate("rkhs", controller, self.n_centers())?;
         self.validate_layout()?;
         self.actuators.validate("actuators")?;
-        self.diagnostics.validate("diagnostics")
+        self.diagnostics.validate("diagnostics")?;
+        self.validate_diagnostics_cost()
     }
 
     /// Format version, a positive step and horizon, a whole number of at most [`MAX_STEPS`] steps.
@@ -192,16 +207,37 @@ impl Scenario {
             ));
         }
         let n = self.n_centers();
-        if n > super::rkhs::MAX_CENTERS {
+        if n as u64 > limits::CENTERS.max {
             return Err(ScenarioError::new(
                 self.layout_path(),
                 format!(
-                    "{n} centres requested; at most {} are supported (the Gram inverse is dense)",
-                    super::rkhs::MAX_CENTERS
+                    "{n} centres requested; at most {} are supported ({})",
+                    limits::CENTERS.max,
+                    limits::CENTERS.why
                 ),
             ));
         }
         Ok(())
+    }
+
+    /// The §7.5 diagnostics pair every centre with every domain point: `N · (G³ + M)` is bounded
+    /// by [`limits::DIAGNOSTIC_PAIRS`] (each factor is bounded on its own first).
+    fn validate_diagnostics_cost(&self) -> Result<(), ScenarioError> {
+        let n = self.n_centers() as u64;
+        let g = u64::from(self.diagnostics.grid_per_axis);
+        let m = u64::from(self.diagnostics.curve_samples);
+        let points = g.saturating_pow(3).saturating_add(m);
+        let pairs = n.saturating_mul(points);
+        if pairs <= limits::DIAGNOSTIC_PAIRS.max {
+            return Ok(());
+        }
+        Err(ScenarioError::new(
+            "diagnostics",
+            format!(
+                "{n} centres × {points} domain points (grid_per_axis³ + curve_samples) = {pairs} pairs; {}",
+                limits::DIAGNOSTIC_PAIRS.refusal(pairs)
+            ),
+        ))
     }
 
     /// Number of kernel centres `N` of the selected controller (0 for baseline and MRAC).

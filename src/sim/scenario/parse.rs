@@ -4,11 +4,28 @@
 
 use super::ScenarioError;
 use super::error::TextPosition;
+use crate::limits;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
-/// Parses JSON text; an error carries the field path and its line and column in `text`.
+/// Parses JSON text; an error carries the field path and its line and column in `text`. A text
+/// longer than [`limits::DOCUMENT_BYTES`] is refused before parsing.
 pub fn from_text<T: DeserializeOwned>(text: &str) -> Result<T, ScenarioError> {
+    limits::DOCUMENT_BYTES
+        .check(".", text.len() as u64)
+        .map_err(|e| ScenarioError::new(".", format!("the document {}", e.message)))?;
+    // serde would read a struct from an array of its fields in order (`[1, "name", 40.0]`); a
+    // document of the format is an object (SPEC §12).
+    let first = text.trim_start().chars().next();
+    if first.is_some_and(|c| c != '{') {
+        return Err(ScenarioError::new(
+            ".",
+            format!(
+                "must be a JSON object `{{…}}`, the text starts with `{}`",
+                first.unwrap_or(' ')
+            ),
+        ));
+    }
     let mut de = serde_json::Deserializer::from_str(text);
     let parsed = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = path_text(e.path());
@@ -25,12 +42,62 @@ pub fn from_value<T: DeserializeOwned>(value: Value) -> Result<T, ScenarioError>
         .map_err(|e| error(path_text(e.path()), e.inner()).without_position())
 }
 
-/// The dotted path; serde_path_to_error writes `?` where no field is known (syntax errors).
-fn path_text(path: &serde_path_to_error::Path) -> String {
-    match path.to_string() {
-        p if p == "?" => ".".to_owned(),
-        p => p,
+/// Every block of the format is a JSON object: `doc` may not give an array where `template` (the
+/// complete default document) has an object — serde would read it as the block's fields in
+/// order (`"rkhs": [100000, 0.8]`). `at` is the path of `doc` (empty for the whole document).
+pub fn blocks_are_objects(doc: &Value, template: &Value, at: &str) -> Result<(), ScenarioError> {
+    let (Value::Object(fields), Value::Object(blocks)) = (doc, template) else {
+        return Ok(());
+    };
+    for (key, value) in fields {
+        let Some(block @ Value::Object(_)) = blocks.get(key) else {
+            continue;
+        };
+        let path = if at.is_empty() {
+            key.clone()
+        } else {
+            format!("{at}.{key}")
+        };
+        if value.is_array() {
+            return Err(ScenarioError::new(
+                path,
+                "must be an object of fields `{…}`, got an array",
+            ));
+        }
+        blocks_are_objects(value, block, &path)?;
     }
+    Ok(())
+}
+
+/// The dotted path of the segments serde_path_to_error recorded, with `[k]` for list elements. It
+/// stops before a segment it could not name (a syntax error inside a key, the end of a truncated
+/// text: `rkhs.cube` for `{"rkhs": {"cube": {"spac`); a path of nothing known is the whole
+/// document, `.`. A key that is not a plain word (only an unknown key can be: `{"": 1}`,
+/// `{"a.b[1]": 1}`) is written as a JSON string (`""`, `"a.b[1]"`), so a path reads one way.
+fn path_text(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for segment in path.iter() {
+        let key = match segment {
+            Segment::Seq { index } => {
+                out.push_str(&format!("[{index}]"));
+                continue;
+            }
+            Segment::Map { key } => key.as_str(),
+            Segment::Enum { variant } => variant.as_str(),
+            Segment::Unknown => break,
+        };
+        if !out.is_empty() {
+            out.push('.');
+        }
+        let plain = !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if plain {
+            out.push_str(key);
+        } else {
+            out.push_str(&Value::String(key.to_owned()).to_string());
+        }
+    }
+    if out.is_empty() { ".".to_owned() } else { out }
 }
 
 fn error(path: String, e: &serde_json::Error) -> ScenarioError {
@@ -100,6 +167,37 @@ mod tests {
             e.message.starts_with("invalid type: string \"wide\""),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_truncated_text_names_the_last_field_it_reached() {
+        let e = Scenario::from_json(r#"{"rkhs": {"cube": {"n_per_axis": 3, "spac"#).unwrap_err();
+        assert_eq!(e.path, "rkhs.cube");
+        let e = Scenario::from_json("{").unwrap_err();
+        assert_eq!(e.path, ".");
+        let e = Scenario::from_json(r#"{"": 1}"#).unwrap_err();
+        assert_eq!(e.path, r#""""#);
+        let e = Scenario::from_json(r#"{"rkhs": {"": 1}}"#).unwrap_err();
+        assert_eq!(e.path, r#"rkhs."""#);
+        let e = Scenario::from_json(r#"{"inner_loop": {"[ead.zone": 1}}"#).unwrap_err();
+        assert_eq!(e.path, r#"inner_loop."[ead.zone""#);
+    }
+
+    #[test]
+    fn blocks_and_documents_are_objects_not_arrays_of_their_fields() {
+        let e = Scenario::from_json(r#"[1, "name", 40.0]"#).unwrap_err();
+        assert_eq!(e.path, ".");
+        assert!(e.message.starts_with("must be a JSON object"), "{e}");
+        let e = Scenario::from_json(r#"{"rkhs": [100000, 0.8]}"#).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "rkhs: must be an object of fields `{…}`, got an array"
+        );
+        let value = serde_json::json!({"rkhs": {"cube": [3, 0.4]}});
+        let e = Scenario::from_value(value).unwrap_err();
+        assert_eq!(e.path, "rkhs.cube");
+        // Arrays where the format has arrays are fine.
+        assert!(Scenario::from_json(r#"{"inner_loop": {"q_diag": [1, 2, 3]}}"#).is_ok());
     }
 
     #[test]

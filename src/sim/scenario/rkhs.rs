@@ -3,6 +3,7 @@
 
 use super::checks::{at_least_one, each_finite, field, non_negative, positive};
 use super::{ControllerKind, GrowthConfig, ScenarioError};
+use crate::limits;
 use crate::rkhs::kernel::Kernel;
 use serde::{Deserialize, Serialize};
 
@@ -55,6 +56,9 @@ impl RkhsConfig {
         self.cube.validate(&field(at, "cube"))?;
         self.torus.validate(&field(at, "torus"))?;
         let centers = field(&field(at, "custom"), "centers");
+        // Bounded whether or not the custom layout is in use: a list no controller could fly is
+        // a mistake, and the app may switch to it (a dragged centre).
+        limits::CENTERS.check(&centers, self.custom.centers.len() as u64)?;
         for (k, centre) in self.custom.centers.iter().enumerate() {
             each_finite(&format!("{centers}[{k}]"), centre)?;
         }

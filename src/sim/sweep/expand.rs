@@ -5,6 +5,7 @@ use super::{
     CUBE_N_PATH, CUBE_SPACING_PATH, FieldPath, MAX_POINTS, SweepAxis, SweepSpec, spacing_path,
     value_text,
 };
+use crate::limits;
 use crate::scenario::{Scenario, ScenarioError};
 use serde_json::Value;
 
@@ -159,6 +160,8 @@ pub(super) fn check_axes(
             "must list at least one axis, got none",
         ));
     }
+    // Before the pairwise checks below.
+    limits::SWEEP_AXES.check("axes", axes.len() as u64)?;
     let spacing = spacing_path().map_err(|m| ScenarioError::new("axes", m))?;
     let mut paths: Vec<FieldPath> = Vec::with_capacity(axes.len());
     for (a, axis) in axes.iter().enumerate() {

@@ -8,6 +8,7 @@ use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_json::Value;
+use std::collections::BTreeSet;
 use std::fmt;
 
 impl SweepSpec {
@@ -128,8 +129,11 @@ impl<'de> Deserialize<'de> for Overrides {
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Overrides, A::Error> {
                 let mut out: Vec<(String, Value)> = Vec::new();
+                // A set beside the ordered list: a document of a million overrides must not
+                // take a million² comparisons.
+                let mut seen = BTreeSet::new();
                 while let Some((key, value)) = map.next_entry::<String, Value>()? {
-                    if out.iter().any(|(k, _)| *k == key) {
+                    if !seen.insert(key.clone()) {
                         return Err(serde::de::Error::custom(format!(
                             "path {key} is given twice"
                         )));

@@ -64,15 +64,19 @@ pub use expand::SweepPoint;
 pub use field_path::FieldPath;
 pub use incremental::{IncrementalSweep, SweepProgress, SweepState};
 pub use spec::{SweepAxis, SweepBase, SweepSpec};
-pub use summary::{METRIC_COLUMNS, STATIC_COLUMNS, SummaryRow, summary_csv, summary_header};
+pub use summary::{
+    METRIC_COLUMNS, STATIC_COLUMNS, SummaryColumn, SummaryRow, summary_csv, summary_header,
+    write_summary_csv,
+};
 
 use serde_json::Value;
 
 /// The sweep-file format version this module reads and writes.
 pub const SCHEMA_VERSION: u32 = 1;
 
-/// Largest number of points a sweep may expand to (a guard against a typo in a value list).
-pub const MAX_POINTS: usize = 100_000;
+/// Largest number of points a sweep may expand to (a guard against a typo in a value list;
+/// [`crate::limits::SWEEP_POINTS`]).
+pub const MAX_POINTS: usize = crate::limits::SWEEP_POINTS.max as usize;
 
 /// The only axis that may carry `cube_extent`.
 pub const CUBE_N_PATH: &str = "rkhs.cube.n_per_axis";

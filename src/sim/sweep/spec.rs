@@ -3,6 +3,7 @@
 
 use super::expand::{check_axes, count_points, label_keys};
 use super::{FieldPath, quoted};
+use crate::limits;
 use crate::scenario::{Scenario, ScenarioError};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -86,6 +87,7 @@ impl SweepSpec {
         }
         let axis_paths = check_axes(&axes, &template)?;
         let n_points = count_points(&axes)?;
+        check_expanded_size(&prepared, &axes, n_points)?;
         let label_keys = label_keys(&axes);
         let spec = Self {
             name: name.to_owned(),
@@ -99,7 +101,10 @@ impl SweepSpec {
             prepared,
             n_points,
         };
-        spec.points()?;
+        // Every point is checked once, one at a time (the points are not all held here).
+        for index in 0..n_points {
+            spec.point(index)?;
+        }
         Ok(spec)
     }
 
@@ -148,6 +153,34 @@ impl SweepSpec {
 pub(super) fn scenario_value(s: &Scenario) -> Result<Value, ScenarioError> {
     serde_json::to_value(s)
         .map_err(|e| ScenarioError::new("base", format!("cannot be written as JSON: {e}")))
+}
+
+/// All points together hold `n_points` complete scenarios (and their results do too): bounded by
+/// [`limits::SWEEP_EXPANDED_BYTES`], one point counted as the compact JSON of the prepared base
+/// plus the largest value of every axis.
+fn check_expanded_size(
+    prepared: &Value,
+    axes: &[SweepAxis],
+    n_points: usize,
+) -> Result<(), ScenarioError> {
+    let text_len = |v: &Value| serde_json::to_string(v).map_or(0, |t| t.len()) as u64;
+    let largest_values: u64 = axes
+        .iter()
+        .map(|a| a.values.iter().map(text_len).max().unwrap_or(0))
+        .sum();
+    let point_bytes = text_len(prepared).saturating_add(largest_values);
+    let total = (n_points as u64).saturating_mul(point_bytes);
+    limits::SWEEP_EXPANDED_BYTES
+        .check("axes", total)
+        .map_err(|e| {
+            ScenarioError::new(
+                e.path,
+                format!(
+                    "{n_points} points × {point_bytes} bytes of scenario each = {total} bytes; {}",
+                    e.message
+                ),
+            )
+        })
 }
 
 fn check_name(name: &str) -> Result<(), ScenarioError> {

@@ -430,10 +430,10 @@ fn shorten(text: &str, max_chars: usize) -> String {
     }
 }
 
-/// The scenario a shared link carries (web: the URL fragment at start-up; native: none).
-pub fn startup_scenario() -> Option<Result<Scenario, String>> {
-    let fragment = platform::startup_fragment()?;
-    Some(share::decode_fragment(&fragment).map_err(|e| e.to_string()))
+/// The fragment of a shared link the app was opened with (web: the URL fragment at start-up;
+/// native: none), for [`Command::LoadLink`].
+pub fn startup_link() -> Option<String> {
+    platform::startup_fragment()
 }
 
 #[cfg(test)]

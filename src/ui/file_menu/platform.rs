@@ -127,8 +127,8 @@ mod imp {
                 .pick_file();
             match chosen {
                 Some(path) => {
-                    let text = std::fs::read_to_string(&path)
-                        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+                    // Bounded: a huge file is refused before it is held in memory.
+                    let text = crate::input::read_document(&path)?;
                     Ok(Opened::Now(Picked {
                         source: path.display().to_string(),
                         text,
@@ -285,6 +285,13 @@ mod imp {
                     return;
                 };
                 let name = file.name();
+                let max = crate::sim::limits::DOCUMENT_BYTES;
+                if file.size() > max.max as f64 {
+                    let why = max.refusal(file.size() as u64);
+                    *slot.borrow_mut() = Some(Err(format!("{name}: {why}")));
+                    ctx.request_repaint();
+                    return;
+                }
                 wasm_bindgen_futures::spawn_local(async move {
                     let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
                     let picked = match text {

@@ -5,7 +5,7 @@
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use rkhs_mrac::app::{Persisted, RkhsMracApp};
+use rkhs_mrac::app::{Persisted, RkhsMracApp, persistence};
 use rkhs_mrac::egui;
 use rkhs_mrac::egui::accesskit::Role;
 use rkhs_mrac::sim::{ControllerKind, DisturbanceKind};
@@ -378,13 +378,15 @@ impl eframe::Storage for MemoryStorage {
 
 #[test]
 fn settings_saved_before_run_specs_load_unchanged() {
-    // Written by the app when runs were bare controllers (RON, as eframe stores it), then edited
-    // to a non-default comparison so a silent fall-back to the defaults would show.
+    // Written by the app when runs were bare controllers (RON, as eframe stored it before the
+    // settings were saved as JSON), then edited to a non-default comparison so a silent fall-back
+    // to the defaults would show.
     let saved = include_str!("data/app-settings-before-run-specs.ron").trim();
     let mut storage = MemoryStorage::default();
     eframe::Storage::set_string(&mut storage, eframe::APP_KEY, saved.to_owned());
-    let persisted: Persisted =
-        eframe::get_value(&storage, eframe::APP_KEY).expect("the old settings parse");
+    let persisted: Persisted = persistence::load(&storage)
+        .expect("a save")
+        .expect("the old settings parse");
     let s = &persisted.settings;
     assert_eq!(
         s.compare,
@@ -395,13 +397,36 @@ fn settings_saved_before_run_specs_load_unchanged() {
     );
     assert_eq!(s.focus, RunId::of(ControllerKind::RkhsTorus));
     assert_eq!(s.speed, 3.0);
-    // Written back, plain runs keep their old spelling (bare controller names) and the text reads
-    // back to the same settings. (Not byte-identical any more: the scenario gained the SPEC v2
-    // blocks, which are written with their defaults.)
-    let mut written = MemoryStorage::default();
-    eframe::set_value(&mut written, eframe::APP_KEY, &persisted);
-    let text = eframe::Storage::get_string(&written, eframe::APP_KEY).expect("written");
-    assert!(text.contains("compare:[mrac,rkhs_torus]"), "{text}");
-    let again: Persisted = eframe::get_value(&written, eframe::APP_KEY).expect("reads back");
+    // Saved again, they are JSON under the new key (plain runs keep their old spelling, bare
+    // controller names), the old RON entry is left as it was, and the JSON wins when both exist.
+    persistence::store(&mut storage, &persisted);
+    let text = eframe::Storage::get_string(&storage, persistence::SETTINGS_KEY).expect("written");
+    assert!(
+        text.contains(r#""compare":["mrac","rkhs_torus"]"#),
+        "{text}"
+    );
+    assert_eq!(
+        eframe::Storage::get_string(&storage, eframe::APP_KEY).as_deref(),
+        Some(saved)
+    );
+    let again = persistence::load(&storage)
+        .expect("a save")
+        .expect("reads back");
     assert_eq!(again, persisted);
+}
+
+#[test]
+fn settings_that_cannot_be_read_say_why() {
+    let mut storage = MemoryStorage::default();
+    eframe::Storage::set_string(
+        &mut storage,
+        persistence::SETTINGS_KEY,
+        "{\"tab\": 7}".into(),
+    );
+    let why = persistence::load(&storage)
+        .expect("a save")
+        .expect_err("refused");
+    assert!(why.starts_with("tab: "), "{why}");
+    let empty = MemoryStorage::default();
+    assert!(persistence::load(&empty).is_none());
 }

@@ -5,10 +5,11 @@
 //! time), the controls on the left, the two 3D views above the linked time plots in the centre,
 //! and the comparison table at the bottom. The app owns a [`Workbench`]; widgets return
 //! [`Command`]s that are applied once per frame, after drawing. The user's settings and cameras
-//! persist through eframe storage (a file natively, `localStorage` in the browser); simulations
-//! are rebuilt, never persisted.
+//! persist as JSON in eframe storage (`persistence`: a file natively, `localStorage` in the
+//! browser); simulations are rebuilt, never persisted.
 
 mod frame_stats;
+pub mod persistence;
 mod top_bar;
 
 pub use frame_stats::FrameStats;
@@ -86,13 +87,11 @@ impl RkhsMracApp {
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             crate::render::install(rs);
         }
-        // Decoded here rather than with `eframe::get_value`, which drops the reason a save
-        // cannot be read; the user gets it in a notice.
+        // A save that cannot be read is reported with the reason in a notice.
         let saved = cc
             .storage
             .filter(|_| !options.fresh)
-            .and_then(|s| s.get_string(eframe::APP_KEY))
-            .map(|text| ron::from_str::<Persisted>(&text).map_err(|e| e.to_string()));
+            .and_then(persistence::load);
         let (persisted, unreadable) = match saved {
             Some(Ok(persisted)) => (persisted, None),
             Some(Err(why)) => (Persisted::default(), Some(why)),
@@ -385,7 +384,7 @@ impl eframe::App for RkhsMracApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+        persistence::store(storage, &self.persisted());
     }
 
     fn auto_save_interval(&self) -> std::time::Duration {

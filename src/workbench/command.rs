@@ -3,7 +3,10 @@
 
 use super::presets::Preset;
 use super::run::RunSpec;
-use crate::sim::scenario::{DisturbanceKind, Scenario};
+use crate::sim::rkhs::kernel::Kernel;
+use crate::sim::scenario::{
+    ActuatorsConfig, DisturbanceKind, GrowthConfig, InnerRkhsConfig, Scenario,
+};
 
 /// Everything the UI can ask for.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,6 +60,17 @@ pub enum ScenarioEdit {
         /// `radius` [m/s].
         radius: f64,
     },
+    /// The outer kernel `W` (SPEC §19); live (the layout stays).
+    Kernel(Kernel),
+    /// The whole inner-loop RKHS block (SPEC §20: enable, `γ_N,rot`, `ℓ_rot`, kernel, cube);
+    /// turning it on or changing `n_rot` changes the state layout, so the runs restart.
+    InnerRkhs(InnerRkhsConfig),
+    /// The torque-disturbance lever arm `torque_arm_m` [m] (SPEC 4.2): `τ_dist = arm × F_dist`.
+    TorqueArm([f64; 3]),
+    /// The actuator bounds and hedging (SPEC §21).
+    Actuators(ActuatorsConfig),
+    /// Online centre growth (SPEC §22).
+    Growth(GrowthConfig),
 }
 
 impl ScenarioEdit {
@@ -85,6 +99,11 @@ impl ScenarioEdit {
                 torus.n_per_ring = n_per_ring;
                 torus.radius = radius;
             }
+            Self::Kernel(kernel) => scenario.rkhs.kernel = kernel,
+            Self::InnerRkhs(ref block) => scenario.inner_loop.rkhs = block.clone(),
+            Self::TorqueArm(arm) => scenario.disturbance.torque_arm_m = arm,
+            Self::Actuators(ref block) => scenario.actuators = block.clone(),
+            Self::Growth(ref block) => scenario.rkhs.growth = block.clone(),
         }
     }
 }

@@ -64,6 +64,12 @@ impl RunSpec {
 
     /// This run's scenario: `edited` with the overrides written over it and this controller.
     /// An override that breaks the scenario is refused with the field path it broke.
+    ///
+    /// The extensions a controller cannot carry are left out of its run rather than refusing the
+    /// whole comparison (SPEC §20, §22 refuse them): online growth (§22) flies only with the
+    /// kernel controllers, the inner-loop RKHS term (§20) not with the baseline — so switching
+    /// growth on grows the kernel runs while MRAC flies on beside them, as a control engineer
+    /// comparing them expects.
     pub fn scenario(&self, edited: &Scenario) -> Result<Scenario, ScenarioError> {
         let mut scenario = if self.overrides.is_empty() {
             edited.clone()
@@ -74,6 +80,12 @@ impl RunSpec {
             Scenario::from_value(doc)?
         };
         scenario.controller.kind = self.controller;
+        if !self.controller.is_rkhs() {
+            scenario.rkhs.growth.enabled = false;
+        }
+        if !self.controller.is_adaptive() {
+            scenario.inner_loop.rkhs.enabled = false;
+        }
         Ok(scenario)
     }
 }

@@ -4,7 +4,7 @@
 //! simulation directly. Ranges are those a user can sensibly explore; a value outside the
 //! scenario's rules (typed into a drag value) is refused by the workbench with a visible notice.
 
-use super::{labels, theme};
+use super::{extensions_panel, labels, theme};
 use crate::egui;
 use crate::sim::StaticDiagnostics;
 use crate::sim::scenario::{ControllerKind, DisturbanceKind, RkhsConfig};
@@ -35,13 +35,15 @@ pub fn controls_ui(
     dead_zone_ui(ui, settings, cx, &mut commands);
     ui.separator();
     kernel_ui(ui, settings, &mut commands);
+    ui.separator();
+    extensions_panel::extensions_ui(ui, &settings.scenario, &mut commands);
     commands
 }
 
 fn presets_ui(ui: &mut egui::Ui, commands: &mut Vec<Command>) {
     ui.heading("Presets");
     ui.horizontal_wrapped(|ui| {
-        for p in Preset::ALL {
+        for p in Preset::ALL.into_iter().filter(|p| !p.is_future_work()) {
             if ui
                 .button(labels::preset_label(p))
                 .on_hover_text(labels::preset_description(p))
@@ -51,6 +53,7 @@ fn presets_ui(ui: &mut egui::Ui, commands: &mut Vec<Command>) {
             }
         }
     });
+    extensions_panel::future_work_presets_ui(ui, commands);
 }
 
 /// The runs offered for the comparison and the focus: the plain run of every controller that can
@@ -198,6 +201,7 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
     {
         commands.push(ScenarioEdit::LengthScale(ell).into());
     }
+    extensions_panel::kernel_picker_ui(ui, r, commands);
     let mut gamma = r.gamma;
     if ui
         .add(

@@ -2,6 +2,7 @@
 //! and the presets' tooltips. The core and the workbench name things by their JSON spelling;
 //! what a person reads is decided here.
 
+use crate::sim::rkhs::kernel::Kernel;
 use crate::sim::scenario::{ControllerKind, DisturbanceKind};
 use crate::workbench::{Preset, RunSpec};
 
@@ -44,6 +45,10 @@ pub fn preset_label(preset: Preset) -> &'static str {
         Preset::Disturbance(DisturbanceKind::Triangle) => "Thesis comparison: triangle",
         Preset::Disturbance(DisturbanceKind::Square) => "Thesis comparison: square",
         Preset::Disturbance(DisturbanceKind::None) => "Comparison without disturbance",
+        Preset::Hedging => "Hedging off vs on (§21)",
+        Preset::InnerRkhs => "Inner RKHS, torque disturbance (§20)",
+        Preset::Growth => "Growth from one centre (§22)",
+        Preset::Kernels => "Gaussian vs Wendland (§19)",
     }
 }
 
@@ -62,5 +67,64 @@ pub fn preset_description(preset: Preset) -> &'static str {
             "Restart MRAC, RKHS-cube and RKHS-torus on this disturbance (thesis figures \
              5.38 / 5.43 / 5.48), keeping the dead-zone width."
         }
+        Preset::Hedging => {
+            "MRAC twice on the sine, thrust ≤ 10.4 N, torque ≤ [0.2, 0.2, 0.05] N·m. Look at the \
+             actuator plots: without hedging the commanded thrust winds up (8.6e10 N by 40 s, \
+             steady-state ‖e‖ 399) while the delivered one sits on the bound; with hedging the \
+             reference slows instead and ‖e‖ settles at 0.0535."
+        }
+        Preset::InnerRkhs => {
+            "MRAC twice under the torque disturbance (arm [0.01, 0.02, 0.03] m), inner MRAC \
+             rates 0, d_rot = 0.01: with the inner kernel term ‖e_ω‖ falls 3× (steady state \
+             0.0294 → 0.0094 rad/s) and f̂_N,rot follows τ_dist on the learning plots. The \
+             velocity view's body-rate toggle shows the ω centres."
+        }
+        Preset::Growth => {
+            "One centre at the origin growing online (d = 0.05) beside the fixed 27-centre cube. \
+             Watch centres appear along the flown velocities and N over time: 24 added in the \
+             first 5.9 s, none after; the steady-state error ends as the cube's (0.0336 vs \
+             0.0325)."
+        }
+        Preset::Kernels => {
+            "The default cube with Wendland ψ₃,₁ and with the Gaussian (d = 0.05). Open the \
+             power function: sup P_N 0.77 vs 0.09 (d0 2.9 vs 0.33). Tracking hardly differs \
+             (0.0325 vs 0.0346); the Gaussian learns the force better (RMS(F_dist − f̂_N) 0.325 \
+             vs 0.285 N in the table)."
+        }
     }
 }
+
+/// A kernel's name in the picker, with its smoothness or support (SPEC §19).
+pub fn kernel_label(kernel: Kernel) -> &'static str {
+    match kernel {
+        Kernel::Wendland31 => "Wendland ψ₃,₁ (C², compact)",
+        Kernel::Wendland32 => "Wendland ψ₃,₂ (C⁴, compact)",
+        Kernel::Wendland33 => "Wendland ψ₃,₃ (C⁶, compact)",
+        Kernel::Gaussian => "Gaussian (global)",
+        Kernel::InverseMultiquadric => "Inverse multiquadric (global)",
+    }
+}
+
+/// What the kernel picker's tooltip says (numbers from `docs/extensions.md`, default cube).
+pub const KERNEL_HINT: &str = "The kernel W of (7.2), SPEC §19. The Wendland functions vanish \
+    beyond one length scale (only nearby centres act); the Gaussian and the inverse multiquadric \
+    reach everywhere: sup P_N falls from 0.77 to 0.09 and d0 from 2.9 to 0.33 on the default \
+    cube, at a Gram matrix 10⁴ times worse conditioned. Live: the weights stay.";
+
+/// The inner-loop RKHS switch's tooltip (SPEC §20; numbers from `docs/extensions.md`).
+pub const INNER_RKHS_HINT: &str = "A kernel term over the body rates ω, subtracted from τ_ad \
+    (20.3), adapting inside the inner dead zone (20.4). Its state follows Θ̂_N, so switching it \
+    on restarts the runs. With the torque disturbance (arm [0.01, 0.02, 0.03] m), inner MRAC \
+    rates 0 and d_rot = 0.01 it cuts the rotational steady-state error 0.0294 → 0.0094 rad/s.";
+
+/// The hedging switch's tooltip (SPEC §21; numbers from `docs/extensions.md`).
+pub const HEDGING_HINT: &str = "Slow the reference models by what the actuators could not \
+    deliver (21.3)–(21.6). MRAC, sine, thrust ≤ 10.4 N and torque ≤ [0.2, 0.2, 0.05] N·m: \
+    without hedging the run drifts (steady-state ‖e‖ 399, thrust command 8.6e10 N); with it \
+    0.0535. A bound that never binds gives a hedge of exactly 0.";
+
+/// The growth switch's tooltip (SPEC §22; numbers from `docs/extensions.md`).
+pub const GROWTH_HINT: &str = "Between steps, add a centre at the current velocity where the \
+    power function exceeds P̄ (22.1)–(22.2); K⁻¹ grows by the bordered inverse. Only the kernel \
+    runs grow. From one centre at d = 0.05 the layout builds itself: 24 centres in 5.9 s, then \
+    none, ending as good as the 27-centre cube (0.0336 vs 0.0325).";

@@ -10,12 +10,13 @@
 //! * [`command`] — the commands: scenario edits and run controls;
 //! * [`run`] — what a run is ([`RunSpec`]: controller, per-run overrides, label) and its id;
 //! * [`settings`] — what the user chose (persisted);
-//! * [`presets`] — the starting points;
+//! * [`presets`] — the starting points, [`future_work`] those of SPEC §19–§22;
 //! * [`center_drag`] — the policy of a centre moved by hand;
 //! * [`notice`] — the message about the last change.
 
 pub mod center_drag;
 pub mod command;
+pub mod future_work;
 pub mod notice;
 pub mod presets;
 pub mod run;

@@ -1,8 +1,9 @@
 //! Starting points of the app: the thesis's table values, a setting where learning is visible,
 //! and the thesis's comparison under each disturbance. A preset says what is flown (scenario,
 //! runs, focus); how fast and whether time runs stay the user's. Names and tooltips are the UI's
-//! (`crate::ui::labels`).
+//! (`crate::ui::labels`). The "thesis future work" set is in [`super::future_work`].
 
+use super::future_work;
 use super::run::{RunId, RunSpec};
 use crate::sim::scenario::{ControllerKind, DisturbanceKind, Scenario};
 use serde::{Deserialize, Serialize};
@@ -23,6 +24,14 @@ pub enum Preset {
     LearningVisible,
     /// The thesis's comparison (MRAC vs RKHS cube vs torus) under one disturbance, keeping `d`.
     Disturbance(DisturbanceKind),
+    /// Future work (SPEC §21): bounded MRAC without and with pseudo-control hedging.
+    Hedging,
+    /// Future work (SPEC §20): MRAC under the torque disturbance without and with the inner RKHS.
+    InnerRkhs,
+    /// Future work (SPEC §22): one centre growing online beside the fixed cube.
+    Growth,
+    /// Future work (SPEC §19): the cube with the Wendland ψ₃,₁ and the Gaussian kernel.
+    Kernels,
 }
 
 /// What a preset flies.
@@ -38,13 +47,25 @@ pub struct Setup {
 
 impl Preset {
     /// The presets offered in the UI, in order.
-    pub const ALL: [Self; 5] = [
+    pub const ALL: [Self; 9] = [
         Self::LearningVisible,
         Self::ThesisTable,
         Self::Disturbance(DisturbanceKind::Sine),
         Self::Disturbance(DisturbanceKind::Triangle),
         Self::Disturbance(DisturbanceKind::Square),
+        Self::Hedging,
+        Self::InnerRkhs,
+        Self::Growth,
+        Self::Kernels,
     ];
+
+    /// Whether the preset is one of the "thesis future work" set (SPEC §19–§22), offered apart.
+    pub fn is_future_work(self) -> bool {
+        matches!(
+            self,
+            Self::Hedging | Self::InnerRkhs | Self::Growth | Self::Kernels
+        )
+    }
 
     /// The preset's setup; `current` is the scenario in force (its disturbance and dead zone are
     /// kept where the preset does not set them).
@@ -53,6 +74,10 @@ impl Preset {
             Self::ThesisTable => (current.disturbance.kind, TABLE_DEAD_ZONE),
             Self::LearningVisible => (current.disturbance.kind, LEARNING_DEAD_ZONE),
             Self::Disturbance(kind) => (kind, current.outer_loop.dead_zone),
+            Self::Hedging => return future_work::hedging(),
+            Self::InnerRkhs => return future_work::inner_rkhs(),
+            Self::Growth => return future_work::growth(),
+            Self::Kernels => return future_work::kernels(),
         };
         let mut scenario = Scenario {
             name: "app".to_owned(),

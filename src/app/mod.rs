@@ -19,9 +19,10 @@ use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
 use crate::ui::controls::{ControlsContext, controls_ui};
 use crate::ui::file_menu::{FileMenu, startup_link};
 use crate::ui::notice::notice_ui;
+use crate::ui::plot_groups::{PlotGroups, grouped_plots_ui};
 use crate::ui::power_map::{PowerMapState, power_map_window};
 use crate::ui::view3d::{CenterInteraction, ViewCameras, position_view_ui, velocity_view_ui};
-use crate::ui::{metrics_table, plots, theme};
+use crate::ui::{metrics_table, theme};
 use crate::workbench::{Command, RunControl, Settings, Workbench};
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
@@ -46,6 +47,8 @@ pub struct Persisted {
     pub cameras: ViewCameras,
     /// The central tab shown.
     pub tab: Tab,
+    /// The time-plot groups shown.
+    pub plots: PlotGroups,
 }
 
 /// How the app is asked to start (the native command line; the browser starts with the defaults).
@@ -70,6 +73,7 @@ pub struct RkhsMracApp {
     tab: Tab,
     analysis: AnalysisState,
     power_map: PowerMapState,
+    plot_groups: PlotGroups,
     plots_rect: Option<egui::Rect>,
     stats: FrameStats,
     /// `--frame-report S`: print frame statistics after `S` seconds and quit.
@@ -130,6 +134,7 @@ impl RkhsMracApp {
             tab: persisted.tab,
             analysis: AnalysisState::default(),
             power_map: PowerMapState::default(),
+            plot_groups: persisted.plots,
             plots_rect: None,
             stats: FrameStats::default(),
             report_after_s: None,
@@ -179,6 +184,11 @@ impl RkhsMracApp {
         &self.power_map
     }
 
+    /// The time-plot groups shown.
+    pub fn plot_groups(&self) -> &PlotGroups {
+        &self.plot_groups
+    }
+
     /// Frame statistics.
     pub fn stats(&self) -> &FrameStats {
         &self.stats
@@ -186,6 +196,10 @@ impl RkhsMracApp {
 
     /// Applies a command as if a widget had issued it.
     pub fn apply(&mut self, command: impl Into<Command>) {
+        let command = command.into();
+        if let Command::Control(RunControl::ApplyPreset(preset)) = &command {
+            self.plot_groups = PlotGroups::for_preset(*preset);
+        }
         self.workbench.apply(command);
     }
 
@@ -195,6 +209,7 @@ impl RkhsMracApp {
             settings: self.workbench.settings().clone(),
             cameras: self.cameras.clone(),
             tab: self.tab,
+            plots: self.plot_groups,
         }
     }
 
@@ -312,20 +327,24 @@ impl RkhsMracApp {
         );
         ui.horizontal(|ui| {
             let wb = &self.workbench;
-            position_view_ui(ui, view_size, wb, &mut self.cameras.position);
+            let cameras = &mut self.cameras;
+            position_view_ui(
+                ui,
+                view_size,
+                wb,
+                &mut cameras.position,
+                &mut cameras.magnifier,
+            );
             commands.extend(velocity_view_ui(
                 ui,
                 view_size,
                 wb,
-                &mut self.cameras.velocity,
+                &mut cameras.velocity,
                 &mut self.centers,
             ));
         });
-        let plots = egui::ScrollArea::vertical()
-            .id_salt("plots")
-            .show(ui, |ui| plots::time_plots_ui(ui, &self.workbench));
         // The PNG export crops the window screenshot to this rectangle.
-        self.plots_rect = Some(plots.inner_rect);
+        self.plots_rect = Some(grouped_plots_ui(ui, &self.workbench, &mut self.plot_groups));
     }
 }
 

@@ -3,11 +3,14 @@
 
 pub mod analysis;
 pub mod controls;
+pub mod extensions_panel;
 pub mod file_menu;
 pub mod labels;
 pub mod metrics_table;
 pub mod notice;
+pub mod plot_groups;
 pub mod plots;
+pub mod plots_learning;
 pub mod power_map;
 pub mod theme;
 pub mod view3d;

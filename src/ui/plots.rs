@@ -20,7 +20,7 @@ fn time_group() -> egui::Id {
 }
 
 /// A plot with the time axis linked to the others, a legend, and hover labels with units.
-fn time_plot<'a>(id: &'a str, y_label: &'a str, unit: &'a str, height: f32) -> Plot<'a> {
+pub fn time_plot<'a>(id: &'a str, y_label: &'a str, unit: &'a str, height: f32) -> Plot<'a> {
     Plot::new(id)
         .height(height)
         .link_axis(time_group(), [true, false])
@@ -53,7 +53,7 @@ fn time_plot<'a>(id: &'a str, y_label: &'a str, unit: &'a str, height: f32) -> P
 }
 
 /// Every k-th sample so at most [`MAX_POINTS_PER_CURVE`] remain (the last is always kept).
-fn thinned(samples: &[Sample]) -> impl Iterator<Item = &Sample> {
+pub fn thinned(samples: &[Sample]) -> impl Iterator<Item = &Sample> {
     let k = samples.len().div_ceil(MAX_POINTS_PER_CURVE).max(1);
     let last = samples.len().saturating_sub(1);
     samples

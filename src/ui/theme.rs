@@ -15,9 +15,26 @@ pub fn controller_color(kind: ControllerKind) -> Color32 {
     }
 }
 
-/// Colour of a run's curves, trails and table row: its controller's.
+/// Colours of labelled runs (a controller flown with overrides, e.g. hedging on beside off),
+/// apart from the controllers' own so that two runs of one controller can be told apart.
+pub const LABELLED_RUN_COLORS: [Color32; 4] = [
+    Color32::from_rgb(240, 90, 150),
+    Color32::from_rgb(0, 210, 210),
+    Color32::from_rgb(190, 230, 70),
+    Color32::from_rgb(170, 150, 255),
+];
+
+/// Colour of a run's curves, trails and table row: its controller's for a plain run; for a
+/// labelled one, one of [`LABELLED_RUN_COLORS`] chosen by its label (stable across frames and
+/// restarts).
 pub fn run_color(spec: &RunSpec) -> Color32 {
-    controller_color(spec.controller)
+    if spec.is_plain() {
+        return controller_color(spec.controller);
+    }
+    let pick = spec.label.bytes().fold(0usize, |h, b| {
+        h.wrapping_mul(31).wrapping_add(usize::from(b))
+    });
+    LABELLED_RUN_COLORS[pick % LABELLED_RUN_COLORS.len()]
 }
 
 /// The user's (commanded) trajectory.
@@ -112,6 +129,28 @@ pub fn weight_color(fraction: f32) -> Color32 {
         }
     }
     Color32::from_rgb(253, 231, 37)
+}
+
+/// Shading of the intervals where an actuator clamp was active (SPEC §21).
+pub const SATURATED: Color32 = Color32::from_rgba_premultiplied(130, 40, 40, 50);
+
+/// Colour of a signed value `fraction ∈ [−1, 1]` of the largest magnitude (a diverging ramp:
+/// blue for negative, near black at 0, orange for positive), for the learned-force map.
+pub fn signed_color(fraction: f32) -> Color32 {
+    let f = if fraction.is_finite() {
+        fraction.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    let (zero, neg, pos) = (
+        [24.0f32, 24.0, 28.0],
+        [70.0f32, 150.0, 250.0],
+        [250.0f32, 150.0, 50.0],
+    );
+    let end = if f < 0.0 { neg } else { pos };
+    let t = f.abs();
+    let mix = |i: usize| (zero[i] + t * (end[i] - zero[i])).round() as u8;
+    Color32::from_rgb(mix(0), mix(1), mix(2))
 }
 
 /// egui's monospace font, Hack, cut down to Latin-1, Greek and the UI's characters (69 kB instead

@@ -4,12 +4,14 @@
 //!   each run's reference-model trajectory and trail, the vehicle with its body axes.
 //! * [`velocity_view`] — velocity space [m/s]: each run's velocity trail, the user velocity
 //!   curve, the focused run's kernel centres coloured by their weight magnitude, and the kernel
-//!   support (radius ℓ) of the hovered or selected centre; the centres can be dragged.
+//!   support (radius ℓ) of the hovered or selected centre; the centres can be dragged. Its
+//!   toggle turns it to [`rate_view`]: body-rate space with the inner-loop centres and `ω`.
 //!
 //! Both read a run only through [`crate::sim::Simulation`]'s read model (positions, velocities,
 //! attitude, centres, weights, the user curves, the recorded samples).
 
 pub mod position_view;
+pub mod rate_view;
 pub mod velocity_view;
 
 pub use position_view::position_view_ui;
@@ -37,13 +39,20 @@ pub struct ViewCameras {
     pub position: OrbitCamera,
     /// Velocity-space view.
     pub velocity: OrbitCamera,
+    /// The position view's deviation magnifier `k` (in [`MAGNIFIER_RANGE`]): each trajectory is
+    /// drawn as `r_u + k·(r − r_u)`, so errors of centimetres on the 0.4 m loop become visible.
+    pub magnifier: f64,
 }
+
+/// Range of the deviation magnifier `k` (1 = true positions).
+pub const MAGNIFIER_RANGE: std::ops::RangeInclusive<f64> = 1.0..=100.0;
 
 impl Default for ViewCameras {
     fn default() -> Self {
         Self {
             position: OrbitCamera::ned([0.0, 0.4, -0.2], 2.0),
             velocity: OrbitCamera::ned([0.0, 0.0, 0.0], 1.9),
+            magnifier: 1.0,
         }
     }
 }

@@ -1,12 +1,17 @@
 //! Position space [m] (NED, altitude up on screen): the user trajectory, each run's
-//! reference-model trajectory and trail, and the vehicle with its body axes.
+//! reference-model trajectory and trail, and the vehicle with its body axes. A magnifier draws
+//! every trajectory as `r_u + k·(r − r_u)` (k = 1…100, labelled in the title) so that runs whose
+//! errors are centimetres can be told apart by eye; the user trajectory itself is unchanged.
 
-use super::{USER_CURVE_SEGMENTS, axis_labels, f32x3, frame_rect, trail, user_run};
+use super::{
+    MAGNIFIER_RANGE, USER_CURVE_SEGMENTS, axis_labels, f32x3, frame_rect, trail, user_run,
+};
 use crate::egui::{self, Color32, Pos2, Rect};
 use crate::render::{self, Axis, OrbitCamera, Scene};
 use crate::sim::kinematics::world_from_body;
 use crate::ui::{labels, theme};
 use crate::workbench::Workbench;
+use nalgebra::Vector3;
 
 /// Length of the drawn body axes [m].
 const BODY_AXIS_M: f64 = 0.08;
@@ -17,23 +22,46 @@ pub fn position_view_ui(
     size: egui::Vec2,
     wb: &Workbench,
     camera: &mut OrbitCamera,
+    magnifier: &mut f64,
 ) {
-    let (rect, response) = frame_rect(ui, size, "Position [m] — NED, altitude up");
+    let k = magnifier.clamp(*MAGNIFIER_RANGE.start(), *MAGNIFIER_RANGE.end());
+    let title = if k > 1.0 {
+        format!("Position [m] — NED, altitude up; deviation from r_u magnified ×{k:.0}")
+    } else {
+        "Position [m] — NED, altitude up".to_owned()
+    };
+    let (rect, response) = frame_rect(ui, size, &title);
     camera.handle_input(&response, ui);
     render::paint(
         ui.painter(),
         rect,
         ui.scope_id().with("position_view"),
         camera,
-        position_scene(wb),
+        position_scene(wb, k),
     );
     axis_labels(ui, rect, camera, 0.25, ["x [m] N", "y [m] E", "z [m] D"]);
     legend_ui(ui, rect, wb);
+    let at = Rect::from_min_size(
+        rect.right_bottom() - egui::vec2(230.0, 26.0),
+        egui::vec2(222.0, 20.0),
+    );
+    ui.put(
+        at,
+        egui::Slider::new(magnifier, MAGNIFIER_RANGE)
+            .logarithmic(true)
+            .text("deviation ×k"),
+    )
+    .on_hover_text("Draw r_u + k·(r − r_u): the trajectories' distance from the user path times k");
+}
+
+/// `r_u + k·(p − r_u)`.
+fn magnified(user: &Vector3<f64>, p: &Vector3<f64>, k: f64) -> [f32; 3] {
+    f32x3(&(user + (p - user) * k))
 }
 
 /// The ground grid, the axes, the user trajectory, and per run the reference and vehicle trails
 /// and the vehicle with its body axes.
-fn position_scene(wb: &Workbench) -> Scene {
+fn position_scene(wb: &Workbench, k: f64) -> Scene {
     let mut scene = Scene::new();
     scene.grid([0.0, 0.4, 0.0], 0.7, 0.1, Axis::Z, theme::GRID);
     scene.axes([0.0; 3], 0.25, 2.0, theme::AXES);
@@ -45,12 +73,21 @@ fn position_scene(wb: &Workbench) -> Scene {
         let color = theme::run_color(&run.spec);
         let samples = trail(run);
         scene.polyline(
-            samples.iter().map(|s| f32x3(&s.reference_position_m)),
+            samples
+                .iter()
+                .map(|s| magnified(&s.user_position_m, &s.reference_position_m, k)),
             theme::REFERENCE.gamma_multiply(0.6),
             1.0,
         );
-        scene.polyline(samples.iter().map(|s| f32x3(&s.position_m)), color, 2.0);
-        let r = run.sim.position_m();
+        scene.polyline(
+            samples
+                .iter()
+                .map(|s| magnified(&s.user_position_m, &s.position_m, k)),
+            color,
+            2.0,
+        );
+        let user = run.sim.user_position_m();
+        let r = user + (run.sim.position_m() - user) * k;
         let rot = world_from_body(&run.sim.euler_rad());
         for (k, axis_color) in theme::AXES.into_iter().enumerate() {
             let tip = r + rot.column(k) * BODY_AXIS_M;

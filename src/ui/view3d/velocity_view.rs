@@ -2,11 +2,14 @@
 //! kernel centres coloured by their weight magnitude `‖row i of Θ̂_N‖`, and the kernel support
 //! (radius ℓ) of the hovered or selected centre.
 //!
+//! A toggle in the corner turns the view to body-rate space ([`super::rate_view`]: the
+//! inner-loop centres and the `ω` trajectory, SPEC §20).
+//!
 //! Pressing on a centre and dragging moves it in the plane through it that faces the camera
 //! ([`RunControl::MoveCenter`]); elsewhere a drag orbits, a right/middle drag pans, the wheel
 //! zooms.
 
-use super::{USER_CURVE_SEGMENTS, axis_labels, f32x3, frame_rect, trail, user_run};
+use super::{USER_CURVE_SEGMENTS, axis_labels, f32x3, frame_rect, rate_view, trail, user_run};
 use crate::egui::{self, Pos2, Rect};
 use crate::render::{self, Axis, OrbitCamera, Scene};
 use crate::ui::theme;
@@ -27,6 +30,8 @@ pub struct CenterInteraction {
     pub dragging: Option<(usize, [f32; 3], egui::Vec2)>,
     /// Where the view was drawn last frame [points] (for picking from outside, e.g. tests).
     pub rect: Option<Rect>,
+    /// Show body-rate space (the inner-loop centres and `ω`) instead of velocity space.
+    pub body_rates: bool,
 }
 
 /// Screen positions of the focused run's centres.
@@ -59,6 +64,9 @@ pub fn velocity_view_ui(
     camera: &mut OrbitCamera,
     interaction: &mut CenterInteraction,
 ) -> Vec<Command> {
+    if interaction.body_rates {
+        return rate_view_ui(ui, size, wb, camera, interaction);
+    }
     let (rect, response) = frame_rect(ui, size, "Velocity [m/s] — kernel centres (drag to move)");
     interaction.rect = Some(rect);
     let commands = drag_centers(ui, &response, wb, camera, interaction);
@@ -77,7 +85,60 @@ pub fn velocity_view_ui(
         ["v_x [m/s]", "v_y [m/s]", "v_z [m/s]"],
     );
     center_info_ui(ui, rect, wb, interaction);
+    space_toggle_ui(ui, rect, interaction);
     commands
+}
+
+/// The body-rate face of the view: no centre drag, the camera moves as in velocity space.
+fn rate_view_ui(
+    ui: &mut egui::Ui,
+    size: egui::Vec2,
+    wb: &Workbench,
+    camera: &mut OrbitCamera,
+    interaction: &mut CenterInteraction,
+) -> Vec<Command> {
+    let (rect, response) = frame_rect(ui, size, "Body rates ω [rad/s] — inner-loop centres");
+    interaction.rect = Some(rect);
+    interaction.hovered = None;
+    interaction.dragging = None;
+    camera.handle_input(&response, ui);
+    render::paint(
+        ui.painter(),
+        rect,
+        ui.scope_id().with("rate_view"),
+        camera,
+        rate_view::rate_scene(wb),
+    );
+    axis_labels(ui, rect, camera, 0.3, ["ω_x", "ω_y", "ω_z"]);
+    ui.painter_at(rect).text(
+        rect.right_top() + egui::vec2(-8.0, 6.0),
+        egui::Align2::RIGHT_TOP,
+        rate_view::rate_note(wb),
+        egui::FontId::proportional(11.0),
+        theme::VIEW_NOTE,
+    );
+    space_toggle_ui(ui, rect, interaction);
+    Vec::new()
+}
+
+/// The velocity / body-rate switch, under the view's title.
+fn space_toggle_ui(ui: &mut egui::Ui, rect: Rect, interaction: &mut CenterInteraction) {
+    let at = Rect::from_min_size(
+        rect.left_top() + egui::vec2(8.0, 24.0),
+        egui::vec2(150.0, 18.0),
+    );
+    let text = if interaction.body_rates {
+        "show velocity space"
+    } else {
+        "show body rates ω (§20)"
+    };
+    if ui
+        .put(at, egui::Button::new(egui::RichText::new(text).small()))
+        .on_hover_text("Velocity space with the outer centres, or body-rate space with the inner-loop RKHS centres and the ω trajectory")
+        .clicked()
+    {
+        interaction.body_rates = !interaction.body_rates;
+    }
 }
 
 /// Hover, select and drag of the focused run's centres; a drag that did not start on a centre

@@ -5,7 +5,7 @@
 use super::Simulation;
 use crate::actuators::Actuators;
 use crate::closed_loop::{StateLayout, layout};
-use crate::metrics::GainNorms;
+use crate::metrics::{FiniteMetrics, GainNorms};
 use crate::rkhs::RkhsTerm;
 use crate::rkhs::diagnostics::PlaneSlice;
 use crate::rkhs::gram::nearest_center;
@@ -252,6 +252,19 @@ impl Simulation {
     /// Whether centres are added online (SPEC §22).
     pub fn is_growing(&self) -> bool {
         self.model.growth().is_some()
+    }
+
+    /// The §13 metrics of the run so far, formed as at the end of a run from the running sums
+    /// and the current state (the steady-state means read 0 before `k_ss`; `simulated_time_s`
+    /// is the time so far): what a live table shows of the metrics that have no getter of their
+    /// own (saturated times, the §23 estimate errors, the centres added).
+    pub fn metrics_so_far_finished(&self) -> FiniteMetrics {
+        self.metrics.finish(
+            &self.state,
+            &self.layout(),
+            self.time_s(),
+            self.model.rkhs().map(|_| &self.growth),
+        )
     }
 
     /// The current sample: `x_k` with the signals of `F(t_k, x_k)`, as typed quantities.

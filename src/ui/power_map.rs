@@ -208,10 +208,11 @@ fn power_map_ui(
         .iter()
         .map(|v| [v[slice.u], v[slice.w]])
         .collect();
-    let learned = state
-        .learned
-        .then(|| learned_texture(ui, state, wb))
-        .flatten();
+    let learned = if state.learned {
+        learned_texture(ui, state, wb)
+    } else {
+        None
+    };
     match learned {
         Some((learned_tex, max)) => {
             ui.columns(2, |cols| {

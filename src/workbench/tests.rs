@@ -299,3 +299,52 @@ fn a_run_has_the_id_it_builds() {
     );
     assert_eq!(labelled.id().controller(), None);
 }
+
+#[test]
+fn growth_and_the_inner_term_leave_out_the_runs_that_cannot_carry_them() {
+    let mut wb = Workbench::new(Settings::default());
+    let mut growth = wb.settings().scenario.rkhs.growth.clone();
+    growth.enabled = true;
+    wb.apply(ScenarioEdit::Growth(growth));
+    assert!(wb.notice().is_none_or(|n| n.level != Level::Warning));
+    for run in wb.runs() {
+        assert_eq!(run.sim.is_growing(), run.kind().is_rkhs(), "{}", run.id());
+    }
+    // The baseline cannot carry the inner kernel term; it flies without it.
+    let baseline = RunSpec::plain(ControllerKind::Baseline);
+    let mut scenario = wb.settings().scenario.clone();
+    scenario.inner_loop.rkhs.enabled = true;
+    let flown = baseline.scenario(&scenario).expect("valid");
+    assert!(!flown.inner_loop.rkhs.enabled && !flown.rkhs.growth.enabled);
+    let mrac = RunSpec::plain(ControllerKind::Mrac)
+        .scenario(&scenario)
+        .expect("valid");
+    assert!(mrac.inner_loop.rkhs.enabled, "MRAC carries the inner term");
+}
+
+#[test]
+fn future_work_presets_fly_one_controller_twice_or_beside_its_baseline() {
+    for preset in Preset::ALL.into_iter().filter(|p| p.is_future_work()) {
+        let mut wb = Workbench::new(Settings::default());
+        wb.apply(RunControl::ApplyPreset(preset));
+        assert_eq!(
+            wb.notice().map(|n| n.level),
+            Some(Level::Info),
+            "{preset:?}"
+        );
+        assert_eq!(wb.runs().len(), 2, "{preset:?}");
+        let ids: Vec<_> = wb.runs().iter().map(Run::id).collect();
+        assert_ne!(ids[0], ids[1], "{preset:?}");
+        assert!(wb.focused().is_some(), "{preset:?}");
+        // The two runs differ in the setting the preset is about.
+        let [a, b] = [&wb.runs()[0].sim, &wb.runs()[1].sim];
+        let differs = match preset {
+            Preset::Hedging => a.actuators().hedging != b.actuators().hedging,
+            Preset::InnerRkhs => a.n_centers_rot() != b.n_centers_rot(),
+            Preset::Growth => a.is_growing() != b.is_growing(),
+            Preset::Kernels => a.kernel() != b.kernel(),
+            _ => unreachable!(),
+        };
+        assert!(differs, "{preset:?}");
+    }
+}

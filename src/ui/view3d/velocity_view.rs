@@ -97,7 +97,7 @@ fn rate_view_ui(
     camera: &mut OrbitCamera,
     interaction: &mut CenterInteraction,
 ) -> Vec<Command> {
-    let (rect, response) = frame_rect(ui, size, "Body rates ω [rad/s] — inner-loop centres");
+    let (rect, response) = frame_rect(ui, size, "Body rates ω [rad/s]");
     interaction.rect = Some(rect);
     interaction.hovered = None;
     interaction.dragging = None;

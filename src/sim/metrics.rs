@@ -467,11 +467,19 @@ fn max_abs(x: &[f64]) -> f64 {
     let tail = chunks.remainder();
     for c in chunks {
         for (m, v) in lanes.iter_mut().zip(c) {
-            *m = m.max(v.abs());
+            *m = max_not_nan(*m, v.abs());
         }
     }
-    let tail_max = tail.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    lanes.iter().fold(tail_max, |m, &v| m.max(v))
+    let tail_max = tail.iter().fold(0.0_f64, |m, v| max_not_nan(m, v.abs()));
+    lanes.iter().fold(tail_max, |m, &v| max_not_nan(m, v))
+}
+
+/// `m.max(a)` for a non-NaN `m` as a compare-and-select: `a` if it is larger, else `m` (so a NaN
+/// `a` leaves `m`, as `f64::max` does). The same double as `f64::max` here, but it vectorises on
+/// wasm, where `f64::max` is a call to `fmax` per element (wasm's `f64.max` propagates NaN).
+#[inline]
+fn max_not_nan(m: f64, a: f64) -> f64 {
+    if a > m { a } else { m }
 }
 
 fn layout_r(x: &[f64]) -> nalgebra::Vector3<f64> {

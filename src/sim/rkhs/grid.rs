@@ -99,7 +99,9 @@ impl CenterGrid {
     fn coords(&self, p: &Vector3<f64>) -> [i64; 3] {
         [0, 1, 2].map(|k| {
             let x = ((p[k] - self.origin[k]) / self.cell).floor();
-            (x.max(0.0) as i64).min(self.dims[k] as i64 - 1)
+            // `x.max(0.0)` as a select (NaN → 0 either way), no `fmax` call on wasm.
+            let x = if x > 0.0 { x } else { 0.0 };
+            (x as i64).min(self.dims[k] as i64 - 1)
         })
     }
 

@@ -72,7 +72,13 @@ impl Kernel {
         if sigma >= 1.0 && self.is_compactly_supported() {
             return 0.0;
         }
-        let t = || (1.0 - sigma).max(0.0);
+        // `max(1 − σ, 0)` as a compare-and-select: the same double as `f64::max` for every σ,
+        // NaN included (`NaN > 0` is false, so 0, as `f64::max` gives), without the `fmax`
+        // call `f64::max` becomes on wasm.
+        let t = || {
+            let t = 1.0 - sigma;
+            if t > 0.0 { t } else { 0.0 }
+        };
         match self {
             Self::Wendland31 => {
                 let t = t();
@@ -133,7 +139,10 @@ mod tests {
 
     #[test]
     fn the_wendlands_are_zero_at_infinity_not_nan() {
-        for k in Kernel::ALL.into_iter().filter(|k| k.is_compactly_supported()) {
+        for k in Kernel::ALL
+            .into_iter()
+            .filter(|k| k.is_compactly_supported())
+        {
             assert_eq!(k.value(f64::INFINITY), 0.0, "{}", k.as_str());
             assert_eq!(k.value(1e300), 0.0, "{}", k.as_str());
             assert!(k.value(f64::NAN).is_nan(), "{}", k.as_str());

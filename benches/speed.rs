@@ -2,13 +2,16 @@
 //! `sine__rkhs_cube` scenario, its growth with the number of centres, and each SPEC v2 extension
 //! against the same scenario without it (the global kernels' dense path included).
 //!
-//! Run with `cargo bench --no-default-features --bench speed` (add `-- --quick` for fewer
-//! repetitions, `-- --v2` for the extension tables only). Prints medians over repeated runs; every
+//! Run with `cargo bench --no-default-features --bench speed` (add `-- --quick`, or set
+//! `RKHS_BENCH_QUICK=1`, for fewer repetitions — a full run in a few minutes on 2 cores; `-- --v2`
+//! for the extension tables only, `-- --moves` for the centre-move table only). Prints medians over repeated runs; every
 //! number in one table comes from the same process on the same machine, so ratios between rows are
 //! meaningful.
 
 use rkhs_mrac::sim::history::DEFAULT_CAPACITY;
+use rkhs_mrac::sim::rkhs::RkhsTerm;
 use rkhs_mrac::sim::rkhs::kernel::Kernel;
+use rkhs_mrac::sim::rkhs::moved::Refresh;
 use rkhs_mrac::sim::{ControllerKind, Scenario, Simulation};
 use std::time::Instant;
 
@@ -208,14 +211,99 @@ fn dense_path_rows(reps: usize) {
     }
 }
 
+/// Cube `n³` at extent 0.8, ℓ = 2 × spacing: the kernel term of the cube tables.
+fn cube_term(n: usize) -> RkhsTerm {
+    let s = 0.8 / (n as f64 - 1.0);
+    let o = (n as f64 - 1.0) / 2.0;
+    let centers = (0..n * n * n)
+        .map(|i| {
+            let (x, y, z) = (i / (n * n), (i / n) % n, i % n);
+            nalgebra::Vector3::new(x as f64 - o, y as f64 - o, z as f64 - o) * s
+        })
+        .collect();
+    RkhsTerm::new(centers, 2.0 * s, Kernel::Wendland31).expect("valid cube")
+}
+
+/// A centre move (SPEC §7.4, `rkhs::moved`): median time of the checked `O(N²)` update of `K⁻¹`
+/// against a fresh Cholesky inverse of the moved set, and after the moves how far the updated
+/// inverse is from a fresh one.
+fn move_rows(reps: usize) {
+    println!();
+    println!(
+        "centre move, cube n³ at extent 0.8, ℓ = 2 × spacing: K, K⁻¹ and grid for the moved set"
+    );
+    println!(
+        "{:>5} {:>7} {:>12} {:>12} {:>8} {:>9} {:>14}",
+        "N", "moves", "update [ms]", "fresh [ms]", "ratio", "refactor.", "max |ΔK⁻¹|"
+    );
+    for n in [5usize, 7, 10] {
+        let mut term = cube_term(n);
+        let big_n = term.len();
+        let spacing = 0.8 / (n as f64 - 1.0);
+        let mut seed = 7u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let moves = if n >= 10 { 4 * reps } else { 10 * reps };
+        let (mut updates, mut refactorised) = (Vec::new(), 0);
+        for _ in 0..moves {
+            let index = (rnd() * big_n as f64) as usize % big_n;
+            let jitter = nalgebra::Vector3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5);
+            let target = term.centers()[index] + jitter * (0.6 * spacing);
+            let t0 = Instant::now();
+            let how = term
+                .relocate_center_updated(index, target)
+                .expect("free spot");
+            updates.push(t0.elapsed().as_secs_f64());
+            refactorised += usize::from(how == Refresh::Refactorised);
+        }
+        let mut fresh_times = Vec::new();
+        let mut fresh = term.clone();
+        for _ in 0..reps.min(3) {
+            let t0 = Instant::now();
+            fresh
+                .relocate_center_fresh(0, term.centers()[0])
+                .expect("valid");
+            fresh_times.push(t0.elapsed().as_secs_f64());
+        }
+        let error = term
+            .gram()
+            .inverse
+            .iter()
+            .zip(fresh.gram().inverse.iter())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let (update, fresh) = (median(&mut updates), median(&mut fresh_times));
+        println!(
+            "{:>5} {:>7} {:>12.3} {:>12.3} {:>8.1} {:>9} {:>14.2e}",
+            big_n,
+            moves,
+            update * 1e3,
+            fresh * 1e3,
+            fresh / update,
+            refactorised,
+            error
+        );
+    }
+}
+
 fn main() {
-    let quick = std::env::args().any(|a| a == "--quick");
+    let quick = std::env::args().any(|a| a == "--quick")
+        || std::env::var_os("RKHS_BENCH_QUICK").is_some_and(|v| !v.is_empty() && v != "0");
     let only_v2 = std::env::args().any(|a| a == "--v2");
+    let only_moves = std::env::args().any(|a| a == "--moves");
     let reps = if quick { 3 } else { 7 };
     println!("rkhs-mrac core speed — medians of {reps} runs, one core, release build");
     if only_v2 {
         extension_rows(reps);
         dense_path_rows(reps);
+        return;
+    }
+    if only_moves {
+        move_rows(reps);
         return;
     }
     println!();
@@ -292,6 +380,7 @@ fn main() {
             }
         }
     }
+    move_rows(reps);
     extension_rows(reps);
     dense_path_rows(reps);
 }

@@ -205,9 +205,10 @@ impl ClosedLoop {
         StateLayout::new(n_max, self.n_centers_rot()).state_len()
     }
 
-    /// Moves kernel centre `index` to `position` [m/s] and rebuilds `K` and `K⁻¹` (SPEC §7.4): the
-    /// layout becomes free-form (`rkhs_custom`), every other part of the model is unchanged. On an
-    /// error (no such centre, a singular or ill-conditioned Gram matrix) nothing changes.
+    /// Moves kernel centre `index` to `position` [m/s] with `K` and `K⁻¹` for the moved set (SPEC
+    /// §7.4; `O(N²)` from [`crate::rkhs::moved::UPDATE_MIN_CENTERS`] centres on): the layout
+    /// becomes free-form (`rkhs_custom`), every other part of the model is unchanged. On an error
+    /// (no such centre, a singular or ill-conditioned Gram matrix) nothing changes.
     pub fn relocate_center(
         &mut self,
         index: usize,

@@ -11,7 +11,8 @@
 //! multiquadric) every centre is active: there is no grid and no support test (a dense path,
 //! `O(N)` and `O(N²)`).
 //!
-//! Online growth (§22) appends centres with the bordered inverse of [`bordered`].
+//! Online growth (§22) appends centres with the bordered inverse of [`bordered`]; a centre moved by
+//! hand updates `K⁻¹` in `O(N²)` ([`moved`]).
 
 pub mod bordered;
 pub mod diagnostics;
@@ -19,6 +20,7 @@ pub mod gram;
 pub mod grid;
 pub mod kernel;
 pub mod layout;
+pub mod moved;
 
 use gram::{Gram, GramError};
 use grid::CenterGrid;
@@ -26,8 +28,8 @@ use kernel::Kernel;
 use nalgebra::{DVector, Vector3};
 
 /// Largest number of centres supported ([`crate::limits::CENTERS`]): `K⁻¹` is dense (`N²`
-/// doubles: 32 MB at 2000) and its Cholesky inverse costs `O(N³)` at start-up and after every
-/// centre move (≈1 s at 2000 here).
+/// doubles: 32 MB at 2000) and its Cholesky inverse costs `O(N³)` at start-up (≈1 s at 2000
+/// here); a centre move updates it in `O(N²)` ([`moved`]).
 pub const MAX_CENTERS: usize = crate::limits::CENTERS.max as usize;
 
 /// One entry of `k(v)` that can be nonzero: centre index and kernel value.
@@ -48,6 +50,8 @@ pub struct RkhsTerm {
     gram: Gram,
     /// Only for a compactly supported kernel (a global kernel has every centre active).
     grid: Option<CenterGrid>,
+    /// Centre moves so far ([`moved`]; picks the column its drift check rotates through).
+    moves: u64,
 }
 
 impl RkhsTerm {
@@ -65,6 +69,7 @@ impl RkhsTerm {
             kernel,
             gram,
             grid,
+            moves: 0,
         })
     }
 
@@ -74,24 +79,6 @@ impl RkhsTerm {
         } else {
             None
         }
-    }
-
-    /// Moves centre `index` to `position` [m/s] and rebuilds `K`, `K⁻¹` and the grid (`O(N³)`);
-    /// on an error (no such centre, coinciding centres, a singular or ill-conditioned `K`) the
-    /// term is unchanged.
-    pub fn relocate_center(
-        &mut self,
-        index: usize,
-        position: Vector3<f64>,
-    ) -> Result<(), GramError> {
-        let mut centers = self.centers.clone();
-        let n_centers = centers.len();
-        let Some(slot) = centers.get_mut(index) else {
-            return Err(GramError::NoSuchCenter { index, n_centers });
-        };
-        *slot = position;
-        *self = Self::new(centers, self.length_scale, self.kernel)?;
-        Ok(())
     }
 
     /// Centres `ξ_i` [m/s].
@@ -156,14 +143,15 @@ impl RkhsTerm {
         };
         match &self.grid {
             Some(grid) => {
-                // Candidates first (`out` doubles as the scratch list), in index order, then the
-                // ones inside the support keep their kernel value.
-                grid.for_each_candidate(v, |index| out.push(ActiveCenter { index, value: 0.0 }));
-                out.sort_unstable_by_key(|a| a.index);
-                out.retain_mut(|a| {
-                    a.value = value_at(&self.centers[a.index]);
-                    a.value > 0.0
+                // The candidates inside the support, then in index order: only the active ones
+                // are sorted (a few tens, where the 3×3×3 cells hold several times as many).
+                grid.for_each_candidate(v, |index| {
+                    let value = value_at(&self.centers[index]);
+                    if value > 0.0 {
+                        out.push(ActiveCenter { index, value });
+                    }
                 });
+                out.sort_unstable_by_key(|a| a.index);
             }
             None => {
                 for (index, c) in self.centers.iter().enumerate() {
@@ -202,14 +190,37 @@ impl RkhsTerm {
     }
 
     /// `w = K⁻¹ k(v)` from the sparse `k(v)`: only the columns of `K⁻¹` of active centres are read.
+    ///
+    /// Each `w_i` is summed in the order of `active`, `w_i = ((0 + K⁻¹_{i,a₀} k_{a₀}) + K⁻¹_{i,a₁}
+    /// k_{a₁}) + …`, the order of a column-at-a-time loop, so the result is the same double
+    /// whatever the grouping below. The columns are contiguous slices of the column-major
+    /// inverse, taken four at a time: one pass over `w` per four columns (a quarter of the loads
+    /// and stores of `w`), a loop without bounds checks that the compiler vectorises (SSE2,
+    /// wasm `simd128`). Rust never contracts `a·b + c` into a fused multiply-add, so the
+    /// vectorised sums round as the scalar ones.
     #[inline]
     pub fn gram_weights(&self, active: &[ActiveCenter], w: &mut [f64]) {
         w.fill(0.0);
-        let inv = &self.gram.inverse;
-        for a in active {
-            let column = inv.column(a.index);
-            for (wi, &kij) in w.iter_mut().zip(column.iter()) {
-                *wi += kij * a.value;
+        let n = self.gram.inverse.nrows();
+        let inv = self.gram.inverse.as_slice();
+        debug_assert_eq!(w.len(), n);
+        let column = |a: &ActiveCenter| (&inv[a.index * n..(a.index + 1) * n], a.value);
+        let mut groups = active.chunks_exact(4);
+        for group in &mut groups {
+            let [(c0, k0), (c1, k1), (c2, k2), (c3, k3)] = [
+                column(&group[0]),
+                column(&group[1]),
+                column(&group[2]),
+                column(&group[3]),
+            ];
+            for ((((wi, &x0), &x1), &x2), &x3) in w.iter_mut().zip(c0).zip(c1).zip(c2).zip(c3) {
+                *wi = *wi + x0 * k0 + x1 * k1 + x2 * k2 + x3 * k3;
+            }
+        }
+        for a in groups.remainder() {
+            let (c, k) = column(a);
+            for (wi, &x) in w.iter_mut().zip(c) {
+                *wi += x * k;
             }
         }
     }

@@ -192,7 +192,9 @@ impl Simulation {
         self.apply(s)
     }
 
-    /// Moves centre `index` to `position` [m/s] live: `K` and `K⁻¹` are rebuilt (`O(N³)`), every
+    /// Moves centre `index` to `position` [m/s] live: `K` and `K⁻¹` follow (a fresh inverse below
+    /// [`crate::rkhs::moved::UPDATE_MIN_CENTERS`] centres, the checked `O(N²)` update of
+    /// [`crate::rkhs::moved`] from there on), every
     /// centre keeps its weights, and the scenario in force becomes `rkhs_custom` with the centres
     /// where they now are (the only layout that describes them). Refused, with nothing changed,
     /// for a centre that does not exist, a position that is not finite or lies within

@@ -290,6 +290,38 @@ fn move_rows(reps: usize) {
     }
 }
 
+/// What a drag frame adds to a frame: `Simulation::relocate_center` of a flying run (K⁻¹, the
+/// scenario's custom centres, the first stage of the next step), median over moves.
+fn drag_rows(reps: usize) {
+    println!();
+    println!("drag: Simulation::relocate_center on a run at t = 1 s (cube n³, ℓ tied, d = 0.02)");
+    println!("{:>5} {:>7} {:>14}", "N", "moves", "per move [ms]");
+    for n in [7u32, 10] {
+        let mut s = load("sine__rkhs_cube.json");
+        s.rkhs.cube.n_per_axis = n;
+        s.rkhs.cube.spacing = 0.8 / f64::from(n - 1);
+        s.rkhs.length_scale = 2.0 * s.rkhs.cube.spacing;
+        s.outer_loop.dead_zone = 0.02;
+        let mut sim = Simulation::new(s).expect("valid");
+        sim.advance_to(1.0);
+        let mut times = Vec::new();
+        let moves = 4 * reps;
+        for m in 0..moves {
+            let index = (m * 37) % sim.n_centers();
+            let target = sim.centers()[index] + nalgebra::Vector3::new(0.01, -0.005, 0.003);
+            let t0 = Instant::now();
+            sim.relocate_center(index, target).expect("free spot");
+            times.push(t0.elapsed().as_secs_f64());
+        }
+        println!(
+            "{:>5} {:>7} {:>14.3}",
+            sim.n_centers(),
+            moves,
+            median(&mut times) * 1e3
+        );
+    }
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick")
         || std::env::var_os("RKHS_BENCH_QUICK").is_some_and(|v| !v.is_empty() && v != "0");
@@ -304,6 +336,7 @@ fn main() {
     }
     if only_moves {
         move_rows(reps);
+        drag_rows(reps);
         return;
     }
     println!();
@@ -381,6 +414,7 @@ fn main() {
         }
     }
     move_rows(reps);
+    drag_rows(reps);
     extension_rows(reps);
     dense_path_rows(reps);
 }

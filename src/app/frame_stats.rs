@@ -47,6 +47,12 @@ impl FrameStats {
         Self::median(&self.frame_ms)
     }
 
+    /// Slowest CPU time of a frame in the window [ms]: a centre drag or a change that rebuilds a
+    /// model shows here, not in the median.
+    pub fn max_frame_ms(&self) -> Option<f32> {
+        self.frame_ms.iter().copied().reduce(f32::max)
+    }
+
     /// Median time spent stepping the simulations per frame [ms].
     pub fn sim_ms(&self) -> Option<f32> {
         Self::median(&self.sim_ms)
@@ -66,8 +72,9 @@ impl FrameStats {
     pub fn summary(&self, runs: usize, speed: f64) -> String {
         let f = |x: Option<f32>| x.map_or("–".to_owned(), |v| format!("{v:.2}"));
         format!(
-            "median frame CPU {} ms, frame interval {} ms, simulation {} ms/frame, {} steps/run/frame, {runs} runs at {speed}× real time",
+            "median frame CPU {} ms (slowest {} ms), frame interval {} ms, simulation {} ms/frame, {} steps/run/frame, {runs} runs at {speed}× real time",
             f(self.frame_ms()),
+            f(self.max_frame_ms()),
             f(self.interval_ms()),
             f(self.sim_ms()),
             f(self.steps()),

@@ -66,6 +66,9 @@ pub struct RkhsMracApp {
     centers: CenterInteraction,
     /// The focused run's static diagnostics and the generation of the model they describe.
     diagnostics: Option<(u64, StaticDiagnostics)>,
+    /// Natively, the diagnostics being computed on a worker thread, for that generation.
+    #[cfg(not(target_arch = "wasm32"))]
+    diagnostics_worker: Option<(u64, std::sync::mpsc::Receiver<StaticDiagnostics>)>,
     file_menu: FileMenu,
     tab: Tab,
     analysis: AnalysisState,
@@ -126,6 +129,8 @@ impl RkhsMracApp {
             cameras: persisted.cameras,
             centers: CenterInteraction::default(),
             diagnostics: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            diagnostics_worker: None,
             file_menu: FileMenu::default(),
             tab: persisted.tab,
             analysis: AnalysisState::default(),
@@ -200,15 +205,42 @@ impl RkhsMracApp {
 
     /// Recomputes the focused run's static diagnostics when its model changed (a new generation),
     /// except while a centre is being dragged (each move would recompute the power function over
-    /// 9 621 points).
-    fn refresh_diagnostics(&mut self) {
+    /// 9 621 points). Natively on a worker thread (the Gram spectrum is `O(N³)`: seconds at
+    /// N = 1000), picked up by a later frame; in the browser within the frame.
+    fn refresh_diagnostics(&mut self, ctx: &egui::Context) {
         if self.current_diagnostics().is_some() || self.centers.dragging.is_some() {
             return;
         }
-        if let Some(run) = self.workbench.focused_mut() {
-            let generation = run.sim.generation();
-            self.diagnostics = Some((generation, run.sim.static_diagnostics().clone()));
+        let Some(run) = self.workbench.focused_mut() else {
+            return;
+        };
+        let generation = run.sim.generation();
+        #[cfg(target_arch = "wasm32")]
+        let _ = ctx;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if let Some((g, rx)) = &self.diagnostics_worker
+                && *g == generation
+            {
+                if let Ok(d) = rx.try_recv() {
+                    run.sim.set_static_diagnostics(generation, d);
+                    self.diagnostics_worker = None;
+                } else {
+                    return;
+                }
+            } else if let Some(job) = run.sim.static_diagnostics_job() {
+                let (tx, rx) = std::sync::mpsc::channel();
+                let ctx = ctx.clone();
+                std::thread::spawn(move || {
+                    // The app may have moved on (a new model, or closed): nobody waits then.
+                    let _ = tx.send(job());
+                    ctx.request_repaint();
+                });
+                self.diagnostics_worker = Some((generation, rx));
+                return;
+            }
         }
+        self.diagnostics = Some((generation, run.sim.static_diagnostics().clone()));
     }
 
     /// The focused run's static diagnostics, if they describe its current model.
@@ -350,7 +382,7 @@ impl eframe::App for RkhsMracApp {
             self.styled = true;
         }
         self.advance(ui, frame);
-        self.refresh_diagnostics();
+        self.refresh_diagnostics(ui.ctx());
         let mut commands = Vec::new();
         egui::Panel::top("top_bar").show(ui, |ui| {
             commands.extend(top_bar::top_bar_ui(

@@ -352,6 +352,36 @@ impl Simulation {
         })
     }
 
+    /// The work of [`Simulation::static_diagnostics`] as a job that owns its inputs (a copy of
+    /// the model, or of the scenario in force when the run has grown centres), so a caller can run
+    /// it elsewhere — the app runs it on a worker thread, the core stays thread-free — and hand the
+    /// result back with [`Simulation::set_static_diagnostics`]. `None` when they are cached.
+    pub fn static_diagnostics_job(
+        &self,
+    ) -> Option<impl FnOnce() -> StaticDiagnostics + Send + 'static> {
+        if self.diagnostics.is_some() {
+            return None;
+        }
+        let config = self.scenario.diagnostics.clone();
+        let grown = self.model.n_centers() != self.scenario.n_centers();
+        let scenario = grown.then(|| self.scenario.clone());
+        let model = self.model.clone();
+        Some(move || {
+            let initial = scenario.and_then(|s| ClosedLoop::new(&s).ok());
+            StaticDiagnostics::of_model(initial.as_ref().unwrap_or(&model), &config)
+        })
+    }
+
+    /// Stores diagnostics a [`Simulation::static_diagnostics_job`] computed, if the model is
+    /// still that of `generation` (otherwise they describe a model no longer in force: `false`).
+    pub fn set_static_diagnostics(&mut self, generation: u64, d: StaticDiagnostics) -> bool {
+        let current = generation == self.generation;
+        if current {
+            self.diagnostics = Some(d);
+        }
+        current
+    }
+
     /// A new model or layout is in force: a new generation, and the next step's first stage
     /// must see the new parameters.
     fn model_changed(&mut self) {
@@ -375,4 +405,33 @@ fn all_finite(x: &[f64]) -> bool {
     }
     let tail_sum: f64 = tail.iter().map(|v| v * 0.0).sum();
     acc.iter().sum::<f64>() + tail_sum == 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_diagnostics_job_gives_what_static_diagnostics_gives() {
+        let mut scenario = Scenario::default();
+        scenario.controller.kind = crate::scenario::ControllerKind::RkhsCube;
+        let mut sim = Simulation::new(scenario).expect("valid");
+        let job = sim.static_diagnostics_job().expect("nothing cached yet");
+        let generation = sim.generation();
+        let computed = job();
+        let mut other = sim.clone();
+        assert_eq!(&computed, other.static_diagnostics());
+        assert!(sim.set_static_diagnostics(generation, computed));
+        assert!(sim.static_diagnostics_job().is_none(), "cached now");
+        // A job for a model no longer in force is dropped.
+        let stale = other.generation();
+        other
+            .relocate_center(0, nalgebra::Vector3::new(0.01, 0.02, 0.03))
+            .expect("free spot");
+        let d = other.static_diagnostics().clone();
+        let mut moved = other.clone();
+        moved.diagnostics = None;
+        assert!(!moved.set_static_diagnostics(stale, d));
+        assert!(moved.static_diagnostics_job().is_some());
+    }
 }

@@ -222,12 +222,15 @@ impl RkhsMracApp {
             if let Some((g, rx)) = &self.diagnostics_worker
                 && *g == generation
             {
-                if let Ok(d) = rx.try_recv() {
-                    run.sim.set_static_diagnostics(generation, d);
-                    self.diagnostics_worker = None;
-                } else {
-                    return;
+                match rx.try_recv() {
+                    Ok(d) => {
+                        run.sim.set_static_diagnostics(generation, d);
+                    }
+                    Err(std::sync::mpsc::TryRecvError::Empty) => return,
+                    // The worker died (it cannot panic short of a bug): compute them here.
+                    Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
                 }
+                self.diagnostics_worker = None;
             } else if let Some(job) = run.sim.static_diagnostics_job() {
                 let (tx, rx) = std::sync::mpsc::channel();
                 let ctx = ctx.clone();

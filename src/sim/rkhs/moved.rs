@@ -323,7 +323,7 @@ mod tests {
         let error = max_abs_difference(&term.gram().inverse, &fresh.gram().inverse);
         assert!(
             error <= 1e-9 * scale,
-            "‖ΔK⁻¹‖_max = {error:e} (scale {scale:e})"
+            "max |K^-1 - fresh| = {error:e} (scale {scale:e})"
         );
         // The active lists (and so the grid) follow the moved centres.
         let v = Vector3::new(0.05, -0.1, 0.02);

@@ -72,7 +72,13 @@ impl Kernel {
         if sigma >= 1.0 && self.is_compactly_supported() {
             return 0.0;
         }
-        let t = || (1.0 - sigma).max(0.0);
+        // `max(1 − σ, 0)` as a compare-and-select: the same double as `f64::max` for every σ,
+        // NaN included (`NaN > 0` is false, so 0, as `f64::max` gives), without the `fmax`
+        // call `f64::max` becomes on wasm.
+        let t = || {
+            let t = 1.0 - sigma;
+            if t > 0.0 { t } else { 0.0 }
+        };
         match self {
             Self::Wendland31 => {
                 let t = t();

@@ -5,7 +5,7 @@ use super::FrameStats;
 use crate::egui;
 use crate::sim::Status;
 use crate::ui::file_menu::{FileMenu, file_menu_ui};
-use crate::ui::{labels, theme};
+use crate::ui::{field, labels, theme};
 use crate::workbench::{Command, RunControl, SPEED_RANGE, Workbench};
 
 /// Draws the bar and returns the commands the user issued.
@@ -50,13 +50,14 @@ fn time_controls_ui(ui: &mut egui::Ui, wb: &Workbench, commands: &mut Vec<Comman
         commands.push(RunControl::Step(0.01).into());
     }
     let mut speed = settings.speed;
-    if ui
-        .add(
-            egui::Slider::new(&mut speed, SPEED_RANGE)
-                .logarithmic(true)
-                .text("× real time"),
-        )
-        .changed()
+    if field::slider(
+        ui,
+        "speed",
+        egui::Slider::new(&mut speed, SPEED_RANGE)
+            .logarithmic(true)
+            .text("× real time"),
+    )
+    .changed()
     {
         commands.push(RunControl::SetSpeed(speed).into());
     }

@@ -1,10 +1,12 @@
 //! The side panel: presets, controllers, disturbance, dead zone, kernel and layout parameters.
 //!
 //! Widgets edit copies of the settings and return [`Command`]s; nothing here changes the
-//! simulation directly. Ranges are those a user can sensibly explore; a value outside the
+//! simulation directly. Every numeric field is drawn through [`field`]: its id comes from its
+//! scenario field path (focus stays where the user types), a typed value applies on Enter or focus
+//! loss, and a value that restarts a run (a number of centres) applies once, when committed. Ranges are those a user can sensibly explore; a value outside the
 //! scenario's rules (typed into a drag value) is refused by the workbench with a visible notice.
 
-use super::{labels, theme};
+use super::{field, labels, theme};
 use crate::egui;
 use crate::sim::StaticDiagnostics;
 use crate::sim::scenario::{ControllerKind, DisturbanceKind, RkhsConfig};
@@ -111,7 +113,9 @@ fn disturbance_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Com
         commands.push(ScenarioEdit::Disturbance(kind).into());
     }
     if let Some(mut a) = d.amplitude_n() {
-        let r = ui.add(
+        let r = field::slider(
+            ui,
+            "disturbance.amplitude",
             egui::Slider::new(&mut a, 0.0..=2.0)
                 .text("Amplitude A")
                 .suffix(" N"),
@@ -135,7 +139,9 @@ fn dead_zone_ui(
 ) {
     ui.heading("Outer dead zone");
     let mut d = settings.scenario.outer_loop.dead_zone;
-    let r = ui.add(
+    let r = field::slider(
+        ui,
+        "outer_loop.dead_zone",
         egui::Slider::new(&mut d, 0.0..=0.5)
             .logarithmic(true)
             .smallest_positive(1e-3)
@@ -188,24 +194,26 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
     ui.heading("Kernel (RKHS)");
     let r = &settings.scenario.rkhs;
     let mut ell = r.length_scale;
-    if ui
-        .add(
-            egui::Slider::new(&mut ell, 0.1..=2.0)
-                .text("Length scale ℓ")
-                .suffix(" m/s"),
-        )
-        .changed()
+    if field::slider(
+        ui,
+        "rkhs.length_scale",
+        egui::Slider::new(&mut ell, 0.1..=2.0)
+            .text("Length scale ℓ")
+            .suffix(" m/s"),
+    )
+    .changed()
     {
         commands.push(ScenarioEdit::LengthScale(ell).into());
     }
     let mut gamma = r.gamma;
-    if ui
-        .add(
-            egui::Slider::new(&mut gamma, 1.0..=1e7)
-                .logarithmic(true)
-                .text("Rate γ_N"),
-        )
-        .changed()
+    if field::slider(
+        ui,
+        "rkhs.gamma",
+        egui::Slider::new(&mut gamma, 1.0..=1e7)
+            .logarithmic(true)
+            .text("Rate γ_N"),
+    )
+    .changed()
     {
         commands.push(ScenarioEdit::KernelGamma(gamma).into());
     }
@@ -215,77 +223,87 @@ fn kernel_ui(ui: &mut egui::Ui, settings: &Settings, commands: &mut Vec<Command>
 }
 
 /// The cube lattice: centres per axis, and the spacing, tied to the extent 0.8 m/s of SPEC §15
-/// unless the user unties it.
+/// unless the user unties it. A new `n` restarts the cube run: it applies once, when committed.
 fn cube_ui(ui: &mut egui::Ui, r: &RkhsConfig, commands: &mut Vec<Command>) {
     ui.label(egui::RichText::new("Cube lattice").strong());
-    let (mut n, mut spacing) = (r.cube.n_per_axis, r.cube.spacing);
-    let n_changed = ui
-        .add(egui::Slider::new(&mut n, 1..=MAX_CUBE_N).text("Centres per axis n"))
-        .on_hover_text("Changing n changes the number of centres: the cube run restarts.")
-        .changed();
-    let mut tie = ui
-        .ctx()
-        .data(|d| d.get_temp(egui::Id::unique("tie_spacing")).unwrap_or(true));
-    if ui
-        .checkbox(
+    let mut spacing = r.cube.spacing;
+    let n = field::restart_slider(
+        ui,
+        "rkhs.cube.n_per_axis",
+        r.cube.n_per_axis,
+        "Changing n changes the number of centres: the cube run restarts (on release or Enter).",
+        |n| egui::Slider::new(n, 1..=MAX_CUBE_N).text("Centres per axis n"),
+    );
+    let tie_id = field::field_id("rkhs.cube.tie_spacing");
+    let mut tie = ui.ctx().data(|d| d.get_temp(tie_id).unwrap_or(true));
+    let tie_changed = field::stable(ui, "rkhs.cube.tie_spacing", |ui| {
+        ui.checkbox(
             &mut tie,
             "Keep the extent 0.8 m/s (spacing = 0.8/(n−1), SPEC §15)",
         )
         .changed()
-    {
-        ui.ctx()
-            .data_mut(|d| d.insert_temp(egui::Id::unique("tie_spacing"), tie));
+    });
+    if tie_changed {
+        ui.ctx().data_mut(|d| d.insert_temp(tie_id, tie));
     }
-    if n_changed && tie && n > 1 {
-        spacing = 0.8 / f64::from(n - 1);
+    let n_per_axis = n.committed.unwrap_or(r.cube.n_per_axis);
+    if n.committed.is_some() && tie && n_per_axis > 1 {
+        spacing = 0.8 / f64::from(n_per_axis - 1);
     }
-    let s_changed = ui
-        .add_enabled(
-            !tie || n == 1,
+    let s_changed = field::stable(ui, "rkhs.cube.spacing", |ui| {
+        ui.add_enabled(
+            !tie || n.shown == 1,
             egui::Slider::new(&mut spacing, 0.02..=1.0)
                 .text("Spacing s")
-                .suffix(" m/s"),
+                .suffix(" m/s")
+                .update_while_editing(false),
         )
-        .changed();
-    if n_changed || s_changed {
+        .changed()
+    });
+    if n.committed.is_some() || s_changed {
         commands.push(
             ScenarioEdit::Cube {
-                n_per_axis: n,
+                n_per_axis,
                 spacing,
             }
             .into(),
         );
     }
     ui.label(
-        egui::RichText::new(format!("N = {} centres", n.pow(3)))
+        egui::RichText::new(format!("N = {} centres", n.shown.pow(3)))
             .small()
             .weak(),
     );
 }
 
-/// The torus around the user velocity curve: rings, centres per ring, ring radius.
+/// The torus around the user velocity curve: rings, centres per ring (each restarts the torus
+/// run, so each applies once, when committed), and the ring radius (live).
 fn torus_ui(ui: &mut egui::Ui, r: &RkhsConfig, commands: &mut Vec<Command>) {
     ui.label(egui::RichText::new("Torus around the velocity curve").strong());
     let t = &r.torus;
-    let (mut rings, mut per_ring, mut radius) = (t.n_rings, t.n_per_ring, t.radius);
-    let mut changed = ui
-        .add(egui::Slider::new(&mut rings, 1..=40).text("Rings"))
-        .changed();
-    changed |= ui
-        .add(egui::Slider::new(&mut per_ring, 1..=12).text("Centres per ring"))
-        .changed();
-    changed |= ui
-        .add(
-            egui::Slider::new(&mut radius, 0.0..=0.4)
-                .text("Ring radius")
-                .suffix(" m/s"),
-        )
-        .changed();
-    if changed {
+    let restarts = "Changing it changes the number of centres: the torus run restarts (on release \
+                    or Enter).";
+    let rings = field::restart_slider(ui, "rkhs.torus.n_rings", t.n_rings, restarts, |v| {
+        egui::Slider::new(v, 1..=40).text("Rings")
+    });
+    let per_ring =
+        field::restart_slider(ui, "rkhs.torus.n_per_ring", t.n_per_ring, restarts, |v| {
+            egui::Slider::new(v, 1..=12).text("Centres per ring")
+        });
+    let mut radius = t.radius;
+    let radius_changed = field::slider(
+        ui,
+        "rkhs.torus.radius",
+        egui::Slider::new(&mut radius, 0.0..=0.4)
+            .text("Ring radius")
+            .suffix(" m/s"),
+    )
+    .changed();
+    if rings.committed.is_some() || per_ring.committed.is_some() || radius_changed {
         commands.push(
             ScenarioEdit::Torus {
-                n_rings: rings,
-                n_per_ring: per_ring,
+                n_rings: rings.committed.unwrap_or(t.n_rings),
+                n_per_ring: per_ring.committed.unwrap_or(t.n_per_ring),
                 radius,
             }
             .into(),
@@ -294,7 +312,7 @@ fn torus_ui(ui: &mut egui::Ui, r: &RkhsConfig, commands: &mut Vec<Command>) {
     ui.label(
         egui::RichText::new(format!(
             "N = {} centres. Drag a centre in the velocity view to move it (the layout becomes custom).",
-            rings * per_ring
+            rings.shown * per_ring.shown
         ))
         .small()
         .weak(),

@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod controls;
+pub mod field;
 pub mod file_menu;
 pub mod labels;
 pub mod metrics_table;

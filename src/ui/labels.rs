@@ -64,3 +64,8 @@ pub fn preset_description(preset: Preset) -> &'static str {
         }
     }
 }
+
+/// The label of the mark at the time a run diverged, in the time plots.
+pub fn diverged_mark(run: &str, t_s: f64) -> String {
+    format!("{run} diverged at t = {t_s:.3} s")
+}

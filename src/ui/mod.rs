@@ -8,6 +8,7 @@ pub mod file_menu;
 pub mod labels;
 pub mod metrics_table;
 pub mod notice;
+pub mod plot_data;
 pub mod plots;
 pub mod power_map;
 pub mod theme;

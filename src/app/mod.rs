@@ -9,6 +9,7 @@
 //! are rebuilt, never persisted.
 
 mod frame_stats;
+pub mod shortcuts;
 mod top_bar;
 
 pub use frame_stats::FrameStats;
@@ -77,6 +78,8 @@ pub struct RkhsMracApp {
     started: Instant,
     last_log: f64,
     styled: bool,
+    /// The keyboard shortcut list is shown.
+    shortcuts_open: bool,
 }
 
 impl RkhsMracApp {
@@ -136,6 +139,7 @@ impl RkhsMracApp {
             started: Instant::now(),
             last_log: 0.0,
             styled: false,
+            shortcuts_open: false,
         }
     }
 
@@ -177,6 +181,11 @@ impl RkhsMracApp {
     /// The power-function view's state.
     pub fn power_map(&self) -> &PowerMapState {
         &self.power_map
+    }
+
+    /// Whether the keyboard shortcut list is shown.
+    pub fn shortcuts_open(&self) -> bool {
+        self.shortcuts_open
     }
 
     /// Frame statistics.
@@ -349,9 +358,14 @@ impl eframe::App for RkhsMracApp {
             theme::apply(ui.ctx());
             self.styled = true;
         }
+        let keys = shortcuts::read_keys(ui.ctx(), &self.workbench);
+        if keys.fit_views {
+            self.cameras = ViewCameras::default();
+        }
+        self.shortcuts_open ^= keys.toggle_overlay;
         self.advance(ui, frame);
         self.refresh_diagnostics();
-        let mut commands = Vec::new();
+        let mut commands = keys.commands;
         egui::Panel::top("top_bar").show(ui, |ui| {
             commands.extend(top_bar::top_bar_ui(
                 ui,
@@ -369,6 +383,7 @@ impl eframe::App for RkhsMracApp {
             &self.workbench,
             current_diagnostics(&self.workbench, &self.diagnostics),
         );
+        shortcuts::overlay_ui(ui.ctx(), &mut self.shortcuts_open);
         if self.analysis.advance(FRAME_BUDGET_S) {
             ui.ctx().request_repaint();
         }

@@ -36,18 +36,22 @@ pub fn top_bar_ui(
 fn time_controls_ui(ui: &mut egui::Ui, wb: &Workbench, commands: &mut Vec<Command>) {
     let settings = wb.settings();
     let playing = settings.playing;
-    if ui.button(if playing { "Pause" } else { "Play" }).clicked() {
+    if ui
+        .button(if playing { "Pause" } else { "Play" })
+        .on_hover_text("Space (? lists the keyboard shortcuts)")
+        .clicked()
+    {
         commands.push(RunControl::SetPlaying(!playing).into());
     }
-    if ui.button("Reset").clicked() {
+    if ui.button("Reset").on_hover_text("R").clicked() {
         commands.push(RunControl::Reset.into());
     }
     if ui
         .button("Step")
-        .on_hover_text("Advance every run by 10 simulated milliseconds")
+        .on_hover_text("Advance every run by 10 simulated milliseconds (.)")
         .clicked()
     {
-        commands.push(RunControl::Step(0.01).into());
+        commands.push(RunControl::Step(super::shortcuts::STEP_S).into());
     }
     let mut speed = settings.speed;
     if field::slider(

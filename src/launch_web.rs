@@ -1,5 +1,6 @@
 //! Starts the app in the page's `<canvas id="the_canvas_id">` (the wasm32 build, via trunk); a
-//! failure is shown in the page (`#loading_text`) instead of a blank canvas.
+//! failure is shown in the page (`#loading_text`) instead of a blank canvas, and the panic page's
+//! "Clear saved settings and reload" button (`#reset_button`) is told which storage keys to clear.
 
 use eframe::wasm_bindgen::JsCast as _;
 use rkhs_mrac::app::{AppOptions, RkhsMracApp};
@@ -10,6 +11,12 @@ pub fn start() {
     wasm_bindgen_futures::spawn_local(async {
         let document = web_sys::window().and_then(|w| w.document());
         let Some(document) = document else { return };
+        if let Some(button) = document.get_element_by_id("reset_button") {
+            // eframe keeps the app's settings under `APP_KEY` and egui's memory (windows,
+            // focus) under "egui_memory_ron" (eframe's web storage; not exported).
+            let keys = format!("{} egui_memory_ron", eframe::APP_KEY);
+            button.set_attribute("data-storage-keys", &keys).ok();
+        }
         let canvas = document
             .get_element_by_id("the_canvas_id")
             .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok());

@@ -405,3 +405,23 @@ fn settings_saved_before_run_specs_load_unchanged() {
     let again: Persisted = eframe::get_value(&written, eframe::APP_KEY).expect("reads back");
     assert_eq!(again, persisted);
 }
+
+#[test]
+fn an_unusable_share_link_is_a_notice_on_screen() {
+    let mut h = app();
+    let payload = rkhs_mrac::share::base64url_encode(br#"{"diagnostics":{"grid_per_axis":5000}}"#);
+    h.state_mut()
+        .apply(rkhs_mrac::workbench::RunControl::LoadLink(format!(
+            "#s1={payload}"
+        )));
+    h.run_steps(2);
+    // The notice names the field and its limit.
+    h.get_by_label_contains("the shared link was not used: diagnostics.grid_per_axis");
+    // Dismissed with its button, it is gone.
+    h.get_by_label("✕").click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("the shared link was not used")
+            .is_none()
+    );
+}

@@ -18,7 +18,7 @@ use crate::egui;
 use crate::sim::StaticDiagnostics;
 use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
 use crate::ui::controls::{ControlsContext, controls_ui};
-use crate::ui::file_menu::{FileMenu, startup_link};
+use crate::ui::file_menu::{FileMenu, clear_startup_link, startup_link};
 use crate::ui::notice::notice_ui;
 use crate::ui::power_map::{PowerMapState, power_map_window};
 use crate::ui::view3d::{CenterInteraction, ViewCameras, position_view_ui, velocity_view_ui};
@@ -106,9 +106,17 @@ impl RkhsMracApp {
             app.workbench.note_unreadable_settings(&why);
         }
         // A shared link's scenario takes precedence over the saved one; an unusable link leaves
-        // a notice that says why.
+        // a notice that says why. Either way the link is then removed from the address bar, so
+        // a reload shows the user's state (saved from here on), not the link's again.
         if let Some(fragment) = startup_link() {
             app.apply(RunControl::LoadLink(fragment));
+            if let Some(notice) = app.workbench.notice() {
+                // Also in the console (the browser test reads it there; the screen shows it).
+                log::info!("start-up notice: {}", notice.text);
+            }
+            if let Err(why) = clear_startup_link() {
+                log::warn!("the shared link stays in the address bar: {why}");
+            }
         }
         if let Some(x) = options.speed {
             app.apply(RunControl::SetSpeed(x));

@@ -10,7 +10,12 @@
 //  3. move the mouse along the drag path without the button (the control: what changes by itself,
 //     e.g. a running simulation, and by hovering), then drag along the same path, and assert that
 //     the drag changed clearly more pixels near the path than the control did;
-//  4. save the screenshots into $SCREENSHOT_DIR (default target/e2e/).
+//  4. save the screenshots into $SCREENSHOT_DIR (default target/e2e/);
+//  5. open the page with a crafted share link (`#s1=` + base64url of
+//     {"diagnostics":{"grid_per_axis":5000}}): no panic, the start-up notice names the field, and
+//     the address bar has no fragment afterwards;
+//  6. stage a crash report and press its "Clear saved settings and reload" button: the saved
+//     settings and the fragment are gone and the app starts again.
 //
 // Environment (all optional):
 //   SCREENSHOT_DIR         where the PNGs go (default target/e2e, relative to the working directory)
@@ -215,6 +220,79 @@ async function canvasShot(box) {
   return { buffer, img: decode(buffer) };
 }
 
+/** Waits until the app draws a non-blank canvas and has removed #loading_text; returns the
+ *  canvas box. Fails on a crash, or after LOAD_TIMEOUT_MS (saving the last frame as `timeoutShot`). */
+async function waitForApp(timeoutShot) {
+  const deadline = Date.now() + loadTimeoutMs;
+  let box;
+  let last;
+  let lastState;
+  while (Date.now() < deadline) {
+    lastState = await checkForCrash();
+    box = await canvasBox();
+    last = await canvasShot(box);
+    const stats = analyse(last.img);
+    const nonBlank = stats.colours >= minColours && stats.foreground >= minForeground;
+    if (nonBlank && !lastState.loadingPresent) {
+      log(`canvas ${box.width}×${box.height} is non-blank: ${stats.colours} colours, ` +
+          `${stats.foreground} foreground pixels on ${stats.background}`);
+      return box;
+    }
+    await sleep(1000);
+  }
+  if (last) save(timeoutShot, last.buffer);
+  const stats = last ? analyse(last.img) : null;
+  fail(`no non-blank frame within ${loadTimeoutMs / 1000} s ` +
+       `(#loading_text still shown: ${lastState?.loadingPresent}; last canvas: ${JSON.stringify(stats)})`);
+}
+
+/** base64url without padding, as the share links use. */
+function base64url(text) {
+  return Buffer.from(text, 'utf8').toString('base64').replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+
+/** 5. A crafted share link (a field over its limit): the app starts, says why the link was not
+ *  used, and removes the fragment from the address bar. */
+async function craftedLink() {
+  const fragment = '#s1=' + base64url('{"diagnostics":{"grid_per_axis":5000}}');
+  await page.goto('about:blank');
+  const seen = consoleMessages.length;
+  log(`opening ${url}${fragment}`);
+  await page.goto(url + fragment, { waitUntil: 'load', timeout: 60000 });
+  const box = await waitForApp('browser-link-timeout.png');
+  await sleep(SETTLE_MS);
+  await checkForCrash();
+  const hash = await page.evaluate(() => window.location.hash);
+  if (hash !== '') fail(`the address bar still has the link's fragment: ${hash}`);
+  const notice = consoleMessages.slice(seen).find((m) => m.text.includes('the shared link was not used'));
+  if (!notice) fail('no notice said why the crafted link was not used');
+  if (!notice.text.includes('diagnostics.grid_per_axis')) fail(`the notice names no field: ${notice.text}`);
+  log(`crafted link: no panic, fragment removed, notice: ${notice.text.slice(notice.text.indexOf('start-up notice'))}`);
+  save('browser-crafted-link.png', (await canvasShot(box)).buffer);
+}
+
+/** 6. The crash report's button clears the saved settings and the fragment, and reloads. */
+async function startAfreshButton() {
+  await page.evaluate(() => {
+    window.localStorage.setItem('app', '(saved by the test)');
+    window.history.replaceState(null, '', window.location.pathname + '#s1=%25%25%25');
+    window.rkhsMracShowPanic('The app panicked', 'a crash staged by the browser test');
+  });
+  const reloaded = page.waitForEvent('domcontentloaded', { timeout: 60000 });
+  await page.click('#reset_button');
+  await reloaded;
+  const after = await page.evaluate(() => ({
+    saved: window.localStorage.getItem('app'),
+    hash: window.location.hash,
+  }));
+  // Read before the app starts again: the page's own script has removed the keys by then.
+  if (after.saved !== null) fail(`the button left the saved settings: ${after.saved}`);
+  if (after.hash !== '') fail(`the button left the fragment: ${after.hash}`);
+  await waitForApp('browser-afresh-timeout.png');
+  await checkForCrash();
+  log('start-afresh button: settings and fragment cleared, the app started again');
+}
+
 async function main() {
   if (!url) fail('usage: node browser_test.mjs URL   (or set APP_URL)');
   if (!fs.existsSync(executablePath)) {
@@ -280,31 +358,7 @@ async function main() {
   log(`WebGL2: ${gl}; WebGPU: ${await page.evaluate(() => 'gpu' in navigator)}`);
 
   // 2. Wait for the first non-blank frame.
-  const deadline = Date.now() + loadTimeoutMs;
-  let box;
-  let last;
-  let lastState;
-  let ready = false;
-  while (Date.now() < deadline) {
-    lastState = await checkForCrash();
-    box = await canvasBox();
-    last = await canvasShot(box);
-    const stats = analyse(last.img);
-    const nonBlank = stats.colours >= minColours && stats.foreground >= minForeground;
-    if (nonBlank && !lastState.loadingPresent) {
-      log(`canvas ${box.width}×${box.height} is non-blank: ${stats.colours} colours, ` +
-          `${stats.foreground} foreground pixels on ${stats.background}`);
-      ready = true;
-      break;
-    }
-    await sleep(1000);
-  }
-  if (!ready) {
-    if (last) save('browser-timeout.png', last.buffer);
-    const stats = last ? analyse(last.img) : null;
-    fail(`no non-blank frame within ${loadTimeoutMs / 1000} s ` +
-         `(#loading_text still shown: ${lastState?.loadingPresent}; last canvas: ${JSON.stringify(stats)})`);
-  }
+  const box = await waitForApp('browser-timeout.png');
 
   // Let the first frames settle (fonts, layout).
   await sleep(SETTLE_MS);
@@ -372,6 +426,9 @@ async function main() {
   } else {
     log('DRAG_CHECK=0: the drag difference is reported, not asserted');
   }
+
+  await craftedLink();
+  await startAfreshButton();
 
   // Final crash check: nothing may have panicked at any point.
   await checkForCrash();

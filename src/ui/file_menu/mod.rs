@@ -436,6 +436,12 @@ pub fn startup_link() -> Option<String> {
     platform::startup_fragment()
 }
 
+/// Removes the shared link from the page address once it has been applied (or refused), so a
+/// reload starts from the user's saved state; natively a no-op.
+pub fn clear_startup_link() -> Result<(), String> {
+    platform::clear_fragment()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -65,7 +65,7 @@ pub enum Opened {
     Cancelled,
 }
 
-pub use imp::{HAS_PAGE_ADDRESS, Platform, startup_fragment};
+pub use imp::{HAS_PAGE_ADDRESS, Platform, clear_fragment, startup_fragment};
 
 #[cfg(not(target_arch = "wasm32"))]
 mod imp {
@@ -157,6 +157,11 @@ mod imp {
     /// The fragment of the address the app was opened with (never natively).
     pub fn startup_fragment() -> Option<String> {
         None
+    }
+
+    /// Removes the fragment from the page address (natively there is none).
+    pub fn clear_fragment() -> Result<(), String> {
+        Ok(())
     }
 
     fn base_name(path: &Path) -> String {
@@ -341,5 +346,22 @@ mod imp {
     pub fn startup_fragment() -> Option<String> {
         let hash = web_sys::window()?.location().hash().ok()?;
         (hash.len() > 1).then_some(hash)
+    }
+
+    /// Removes the fragment from the page address without reloading (`history.replaceState`,
+    /// so the back button does not bring the link back): once a shared link has been applied,
+    /// a reload shows the user's state, not the link's.
+    pub fn clear_fragment() -> Result<(), String> {
+        let window = window()?;
+        let location = window.location();
+        let path = location
+            .pathname()
+            .map_err(|e| js_error("cannot read the page address", &e))?;
+        let search = location.search().unwrap_or_default();
+        window
+            .history()
+            .map_err(|e| js_error("no page history", &e))?
+            .replace_state_with_url(&JsValue::NULL, "", Some(&format!("{path}{search}")))
+            .map_err(|e| js_error("cannot set the page address", &e))
     }
 }

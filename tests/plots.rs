@@ -146,3 +146,56 @@ fn axis_labels_have_a_bounded_width() {
     }
     assert_eq!(plot_data::tick_label(2e24, 5e23), "2.0e24");
 }
+
+#[test]
+fn the_history_envelope_keeps_every_steps_extremes() {
+    // Every step recorded (stride 1) against a history thinned to 64 samples (stride 32 and
+    // more): each thinned sample's envelope is exactly the range of the steps it stands for.
+    let mut scenario = common::scenario("square__mrac.json");
+    scenario.horizon_s = 2.5;
+    let full_run = || Simulation::new(scenario.clone()).expect("valid");
+    let mut full = full_run().with_history(10_000);
+    let mut thin = full_run().with_history(64);
+    while matches!(full.status(), Status::Running) {
+        full.step();
+        thin.step();
+    }
+    let all = full.samples();
+    assert_eq!(full.history().expect("kept").stride(), 1);
+    let history = thin.history().expect("kept");
+    assert!(history.stride() >= 32, "stride {}", history.stride());
+    assert_eq!(history.envelopes().len(), history.samples().len());
+    let mut previous: Option<u64> = None;
+    for (s, e) in history.samples().iter().zip(history.envelopes()) {
+        let covered: Vec<_> = all
+            .iter()
+            .filter(|a| a.step <= s.step && previous.is_none_or(|p| a.step > p))
+            .collect();
+        let range = |f: fn(&rkhs_mrac::sim::sample::Sample) -> f64| {
+            covered
+                .iter()
+                .map(|a| f(a))
+                .fold([f64::INFINITY, f64::NEG_INFINITY], |r, y| {
+                    [r[0].min(y), r[1].max(y)]
+                })
+        };
+        assert_eq!(e.e_norm, range(|a| a.e_norm), "step {}", s.step);
+        assert_eq!(e.e_rot_norm, range(|a| a.e_rot_norm), "step {}", s.step);
+        previous = Some(s.step);
+    }
+    // The thinned samples alone miss the largest ‖e_ω‖ (the square wave's jumps); the envelope
+    // has it.
+    let peak = all.iter().map(|a| a.e_rot_norm).fold(0.0, f64::max);
+    let thinned_peak = history
+        .samples()
+        .iter()
+        .map(|a| a.e_rot_norm)
+        .fold(0.0, f64::max);
+    let envelope_peak = history
+        .envelopes()
+        .iter()
+        .map(|e| e.e_rot_norm[1])
+        .fold(0.0, f64::max);
+    assert!(thinned_peak < peak, "{thinned_peak} vs {peak}");
+    assert_eq!(envelope_peak, peak);
+}

@@ -12,6 +12,7 @@ use super::plot_data::{self, Point};
 use super::{labels, theme};
 use crate::egui::{self, Color32};
 use crate::sim::Status;
+use crate::sim::history::Envelope;
 use crate::sim::sample::Sample;
 use crate::workbench::{Run, Workbench};
 use egui_plot::{HLine, Legend, Line, Plot, PlotPoint, PlotUi, Span, Text, VLine};
@@ -92,10 +93,40 @@ fn curve(run: &Run, value: impl Fn(&Sample) -> f64, scale: Option<f64>, cols: us
     plot_data::drawn(&points, diverged_at(run).is_some(), scale, cols)
 }
 
-/// One line per run of `value` over time, named and coloured as the run. The healthy scale for
+/// Like [`curve`], from the history's [`Envelope`]s: each kept sample is drawn as the range
+/// `[min, max]` of the steps it stands for (at its own time, at most one stride after the step
+/// where an extreme occurred), so a spike the history's thinning dropped is still drawn.
+fn envelope_curve(
+    run: &Run,
+    range: fn(&Envelope) -> [f64; 2],
+    scale: Option<f64>,
+    cols: usize,
+) -> Vec<Point> {
+    let Some(history) = run.sim.history() else {
+        return Vec::new();
+    };
+    let mut points: Vec<Point> = Vec::with_capacity(2 * history.samples().len());
+    for (s, e) in history.samples().iter().zip(history.envelopes()) {
+        let [lo, hi] = range(e);
+        points.push([s.t_s, lo]);
+        if hi != lo {
+            points.push([s.t_s, hi]);
+        }
+    }
+    plot_data::drawn(&points, diverged_at(run).is_some(), scale, cols)
+}
+
+/// One line per run of `value` over time (drawn from its envelope `range`), named and coloured as
+/// the run. The healthy scale for
 /// the diverged runs is the largest `|value|` of the runs that did not diverge (`None` — each
 /// diverged run's own — if all did).
-fn run_lines(plot: &mut PlotUi<'_>, wb: &Workbench, value: fn(&Sample) -> f64, cols: usize) {
+fn run_lines(
+    plot: &mut PlotUi<'_>,
+    wb: &Workbench,
+    value: fn(&Sample) -> f64,
+    range: fn(&Envelope) -> [f64; 2],
+    cols: usize,
+) {
     let healthy = wb
         .runs()
         .iter()
@@ -106,7 +137,7 @@ fn run_lines(plot: &mut PlotUi<'_>, wb: &Workbench, value: fn(&Sample) -> f64, c
         .reduce(f64::max);
     let mut top = f64::NEG_INFINITY;
     for run in wb.runs() {
-        let points = curve(run, value, healthy, cols);
+        let points = envelope_curve(run, range, healthy, cols);
         top = top.max(plot_data::y_extent(&points).map_or(top, |(_, hi)| hi));
         plot.line(
             Line::new(run_name(run), points)
@@ -214,7 +245,7 @@ pub fn error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
                 plot.span(Span::new("", a..=b).fill(theme::ADAPTING));
             }
         }
-        run_lines(plot, wb, |s| s.e_norm, cols);
+        run_lines(plot, wb, |s| s.e_norm, |e| e.e_norm, cols);
     });
 }
 
@@ -228,7 +259,7 @@ pub fn rate_error_plot(ui: &mut egui::Ui, wb: &Workbench, height: f32) {
                 .color(theme::THRESHOLD)
                 .width(1.0),
         );
-        run_lines(plot, wb, |s| s.e_rot_norm, cols);
+        run_lines(plot, wb, |s| s.e_rot_norm, |e| e.e_rot_norm, cols);
     });
 }
 

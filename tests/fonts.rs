@@ -11,6 +11,8 @@
 //! the font's cmap maps it to a glyph — an exact question, no tolerance. When this fails,
 //! `scripts/subset-font.sh` regenerates the subsets with the new characters.
 
+#![cfg(feature = "app")]
+
 use proc_macro2::{Delimiter, TokenStream, TokenTree};
 use rkhs_mrac::egui::{FontDefinitions, FontFamily};
 use rkhs_mrac::ui::theme::{FALLBACK_FONT_TTF, font_definitions};

@@ -1,6 +1,8 @@
 //! What the time plots draw (issue 8, item 7), through the egui-free `ui::plot_data`: decimation
 //! keeps extremes, a diverged run's blow-up does not set the y-range, and axis labels stay short.
 
+#![cfg(feature = "app")]
+
 mod common;
 
 use rkhs_mrac::sim::{Simulation, Status};

@@ -3,6 +3,8 @@
 //! the keyboard focus in that field, and then changes that field only and restarts the affected
 //! run once.
 
+#![cfg(feature = "app")]
+
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use rkhs_mrac::app::{Persisted, RkhsMracApp};

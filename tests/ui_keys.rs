@@ -1,6 +1,8 @@
 //! Keyboard shortcuts (issue 8, item 10) through the real UI with egui_kittest: space, `.`, `R`,
 //! `F` and `?` do what the shortcut list says — and nothing while a text field has the keyboard.
 
+#![cfg(feature = "app")]
+
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use rkhs_mrac::app::{Persisted, RkhsMracApp};

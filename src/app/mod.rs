@@ -10,6 +10,7 @@
 
 mod frame_stats;
 pub mod persistence;
+pub mod shortcuts;
 mod top_bar;
 
 pub use frame_stats::FrameStats;
@@ -18,7 +19,7 @@ use crate::egui;
 use crate::sim::StaticDiagnostics;
 use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
 use crate::ui::controls::{ControlsContext, controls_ui};
-use crate::ui::file_menu::{FileMenu, startup_link};
+use crate::ui::file_menu::{FileMenu, clear_startup_link, startup_link};
 use crate::ui::notice::notice_ui;
 use crate::ui::plot_groups::{PlotGroups, grouped_plots_ui};
 use crate::ui::power_map::{PowerMapState, power_map_window};
@@ -85,6 +86,8 @@ pub struct RkhsMracApp {
     started: Instant,
     last_log: f64,
     styled: bool,
+    /// The keyboard shortcut list is shown.
+    shortcuts_open: bool,
 }
 
 impl RkhsMracApp {
@@ -109,9 +112,17 @@ impl RkhsMracApp {
             app.workbench.note_unreadable_settings(&why);
         }
         // A shared link's scenario takes precedence over the saved one; an unusable link leaves
-        // a notice that says why.
+        // a notice that says why. Either way the link is then removed from the address bar, so
+        // a reload shows the user's state (saved from here on), not the link's again.
         if let Some(fragment) = startup_link() {
             app.apply(RunControl::LoadLink(fragment));
+            if let Some(notice) = app.workbench.notice() {
+                // Also in the console (the browser test reads it there; the screen shows it).
+                log::info!("start-up notice: {}", notice.text);
+            }
+            if let Err(why) = clear_startup_link() {
+                log::warn!("the shared link stays in the address bar: {why}");
+            }
         }
         if let Some(x) = options.speed {
             app.apply(RunControl::SetSpeed(x));
@@ -145,6 +156,7 @@ impl RkhsMracApp {
             started: Instant::now(),
             last_log: 0.0,
             styled: false,
+            shortcuts_open: false,
         }
     }
 
@@ -191,6 +203,11 @@ impl RkhsMracApp {
     /// The time-plot groups shown.
     pub fn plot_groups(&self) -> &PlotGroups {
         &self.plot_groups
+    }
+
+    /// Whether the keyboard shortcut list is shown.
+    pub fn shortcuts_open(&self) -> bool {
+        self.shortcuts_open
     }
 
     /// Frame statistics.
@@ -402,9 +419,14 @@ impl eframe::App for RkhsMracApp {
             theme::apply(ui.ctx());
             self.styled = true;
         }
+        let keys = shortcuts::read_keys(ui.ctx(), &self.workbench);
+        if keys.fit_views {
+            self.cameras = ViewCameras::default();
+        }
+        self.shortcuts_open ^= keys.toggle_overlay;
         self.advance(ui, frame);
         self.refresh_diagnostics(ui.ctx());
-        let mut commands = Vec::new();
+        let mut commands = keys.commands;
         egui::Panel::top("top_bar").show(ui, |ui| {
             commands.extend(top_bar::top_bar_ui(
                 ui,
@@ -422,6 +444,7 @@ impl eframe::App for RkhsMracApp {
             &self.workbench,
             current_diagnostics(&self.workbench, &self.diagnostics),
         );
+        shortcuts::overlay_ui(ui.ctx(), &mut self.shortcuts_open);
         if self.analysis.advance(FRAME_BUDGET_S) {
             ui.ctx().request_repaint();
         }

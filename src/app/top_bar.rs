@@ -5,7 +5,7 @@ use super::FrameStats;
 use crate::egui;
 use crate::sim::Status;
 use crate::ui::file_menu::{FileMenu, file_menu_ui};
-use crate::ui::{labels, theme};
+use crate::ui::{field, labels, theme};
 use crate::workbench::{Command, RunControl, SPEED_RANGE, Workbench};
 
 /// Draws the bar and returns the commands the user issued.
@@ -36,27 +36,32 @@ pub fn top_bar_ui(
 fn time_controls_ui(ui: &mut egui::Ui, wb: &Workbench, commands: &mut Vec<Command>) {
     let settings = wb.settings();
     let playing = settings.playing;
-    if ui.button(if playing { "Pause" } else { "Play" }).clicked() {
+    if ui
+        .button(if playing { "Pause" } else { "Play" })
+        .on_hover_text("Space (? lists the keyboard shortcuts)")
+        .clicked()
+    {
         commands.push(RunControl::SetPlaying(!playing).into());
     }
-    if ui.button("Reset").clicked() {
+    if ui.button("Reset").on_hover_text("R").clicked() {
         commands.push(RunControl::Reset.into());
     }
     if ui
         .button("Step")
-        .on_hover_text("Advance every run by 10 simulated milliseconds")
+        .on_hover_text("Advance every run by 10 simulated milliseconds (.)")
         .clicked()
     {
-        commands.push(RunControl::Step(0.01).into());
+        commands.push(RunControl::Step(super::shortcuts::STEP_S).into());
     }
     let mut speed = settings.speed;
-    if ui
-        .add(
-            egui::Slider::new(&mut speed, SPEED_RANGE)
-                .logarithmic(true)
-                .text("× real time"),
-        )
-        .changed()
+    if field::slider(
+        ui,
+        "speed",
+        egui::Slider::new(&mut speed, SPEED_RANGE)
+            .logarithmic(true)
+            .text("× real time"),
+    )
+    .changed()
     {
         commands.push(RunControl::SetSpeed(speed).into());
     }

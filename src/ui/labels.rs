@@ -128,3 +128,8 @@ pub const GROWTH_HINT: &str = "Between steps, add a centre at the current veloci
     power function exceeds P̄ (22.1)–(22.2); K⁻¹ grows by the bordered inverse. Only the kernel \
     runs grow. From one centre at d = 0.05 the layout builds itself: 24 centres in 5.9 s, then \
     none, ending as good as the 27-centre cube (0.0336 vs 0.0325).";
+
+/// The label of the mark at the time a run diverged, in the time plots.
+pub fn diverged_mark(run: &str, t_s: f64) -> String {
+    format!("{run} diverged at t = {t_s:.3} s")
+}

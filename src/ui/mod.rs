@@ -4,10 +4,12 @@
 pub mod analysis;
 pub mod controls;
 pub mod extensions_panel;
+pub mod field;
 pub mod file_menu;
 pub mod labels;
 pub mod metrics_table;
 pub mod notice;
+pub mod plot_data;
 pub mod plot_groups;
 pub mod plots;
 pub mod plots_learning;

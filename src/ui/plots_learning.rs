@@ -13,10 +13,10 @@ use nalgebra::Vector3;
 
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 
+/// `value` over `run`'s history, min/max per column as every time plot draws it
+/// ([`super::plots::curve`]).
 fn series(run: &Run, value: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
-    super::plots::thinned(run.sim.samples())
-        .map(|s| [s.t_s, value(s)])
-        .collect()
+    super::plots::curve(run, value, None, super::plots::MAX_POINTS_PER_CURVE / 2).into()
 }
 
 /// Per axis, `truth` dashed (what was injected or commanded) and `learned` solid (what was

@@ -27,8 +27,9 @@ if [[ $EUID -ne 0 ]]; then
     command -v sudo >/dev/null && sudo_cmd=(sudo -E) || { echo "install-tools.sh: not root and no sudo" >&2; exit 1; }
 fi
 
-# 1. Debian packages: software rendering (Xvfb + lavapipe/llvmpipe), screenshots, the browser.
-apt_packages=(xvfb mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1 libxkbcommon-x11-0 x11-apps
+# 1. Debian packages: software rendering (Xvfb + lavapipe/llvmpipe), screenshots, the browser,
+#    GNU parallel (tests/cluster.rs runs sweep shards with it, as docs/cluster.md does).
+apt_packages=(xvfb mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1 libxkbcommon-x11-0 x11-apps parallel
     imagemagick chromium)
 apt_missing=()
 for p in "${apt_packages[@]}"; do

@@ -534,7 +534,9 @@ fn summary_csv_parses_back_with_the_documented_columns() {
             "docs/sweeps.md does not document column {name}"
         );
         // Every number names its unit: an SI suffix (`_nm`: N·m), `_1` (dimensionless) or `_si` (mixed units).
-        let units = ["_s", "_m", "_mps", "_rad", "_radps", "_n", "_nm", "_1", "_si"];
+        let units = [
+            "_s", "_m", "_mps", "_rad", "_radps", "_n", "_nm", "_1", "_si",
+        ];
         let text = ["finite", "nonfinite_reason"].contains(&column.field);
         assert!(
             text || units.iter().any(|u| name.ends_with(u)),

@@ -99,6 +99,15 @@ pub const SWEEP_POINTS: Limit = Limit {
     why: "points of one sweep",
 };
 
+/// Draws of a Monte Carlo axis (`samples`): the draws are made and held when the sweep is read,
+/// before the points are counted against [`SWEEP_POINTS`].
+pub const MC_SAMPLES: Limit = Limit {
+    name: "MC_SAMPLES",
+    source: "axes[i].samples",
+    max: 100_000,
+    why: "draws of one Monte Carlo axis",
+};
+
 /// Axes of a sweep: every pair is checked for overlap (`O(axes²)`), and no more than a few dozen
 /// fields can be swept independently anyway (SPEC §15's sweeps have three).
 pub const SWEEP_AXES: Limit = Limit {
@@ -161,6 +170,7 @@ pub const ALL: &[&Limit] = &[
     &STEPS,
     &DIAGNOSTIC_PAIRS,
     &SWEEP_POINTS,
+    &MC_SAMPLES,
     &SWEEP_AXES,
     &SWEEP_EXPANDED_BYTES,
     &SERIES_CELLS,

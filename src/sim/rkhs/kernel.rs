@@ -133,7 +133,10 @@ mod tests {
 
     #[test]
     fn the_wendlands_are_zero_at_infinity_not_nan() {
-        for k in Kernel::ALL.into_iter().filter(|k| k.is_compactly_supported()) {
+        for k in Kernel::ALL
+            .into_iter()
+            .filter(|k| k.is_compactly_supported())
+        {
             assert_eq!(k.value(f64::INFINITY), 0.0, "{}", k.as_str());
             assert_eq!(k.value(1e300), 0.0, "{}", k.as_str());
             assert!(k.value(f64::NAN).is_nan(), "{}", k.as_str());

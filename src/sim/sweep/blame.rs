@@ -21,7 +21,15 @@ impl SweepSpec {
                 let derived =
                     axis.cube_extent.is_some() && spacing.as_ref().is_some_and(|s| s.overlaps(&at));
                 if path.overlaps(&at) || derived {
-                    return ScenarioError::new(format!("axes[{a}].values[{j}]"), context);
+                    let at = match ["uniform", "normal", "log_uniform"]
+                        .iter()
+                        .zip([axis.uniform, axis.normal, axis.log_uniform])
+                        .find(|(_, d)| d.is_some())
+                    {
+                        Some((dist, _)) => format!("axes[{a}].{dist} (draw {j})"),
+                        None => format!("axes[{a}].values[{j}]"),
+                    };
+                    return ScenarioError::new(at, context);
                 }
             }
             for (path, _) in self.overrides.iter().rev() {

@@ -1,6 +1,7 @@
 //! The points of a sweep: the cartesian product of the axes (first axis slowest), each written
 //! into the prepared base document and read back as a complete, validated scenario.
 
+use super::monte_carlo::ResolvedAxes;
 use super::{
     CUBE_N_PATH, CUBE_SPACING_PATH, FieldPath, MAX_POINTS, SweepAxis, SweepSpec, spacing_path,
     value_text,
@@ -124,23 +125,29 @@ impl SweepSpec {
         })
     }
 
-    /// The value index and value of every axis at point `index` (last axis fastest).
+    /// The value index and value of every axis at point `index` (last dimension fastest; the
+    /// Monte Carlo axes share one dimension, so they share the draw index).
     fn choices(&self, index: usize) -> Vec<(usize, &Value)> {
+        let mut picks = vec![0_usize; self.axes.len()];
         let mut rest = index;
-        let mut out: Vec<(usize, &Value)> = self
-            .axes
+        for dim in self.dims.iter().rev() {
+            let len = dim
+                .first()
+                .and_then(|&a| self.axis_values.get(a))
+                .map_or(1, |v| v.len().max(1));
+            for &a in dim {
+                if let Some(pick) = picks.get_mut(a) {
+                    *pick = rest % len;
+                }
+            }
+            rest /= len;
+        }
+        // Every axis has at least one value (checked on construction).
+        picks
             .iter()
-            .rev()
-            .filter_map(|axis| {
-                let len = axis.values.len();
-                let j = rest % len.max(1);
-                rest /= len.max(1);
-                // Every axis has at least one value (checked on construction).
-                axis.values.get(j).map(|v| (j, v))
-            })
-            .collect();
-        out.reverse();
-        out
+            .zip(&self.axis_values)
+            .filter_map(|(&j, values)| values.get(j).map(|v| (j, v)))
+            .collect()
     }
 
     fn sets_name(&self) -> bool {
@@ -168,12 +175,6 @@ pub(super) fn check_axes(
         let path = FieldPath::parse(&axis.path)
             .and_then(|p| p.check_against(template).map(|()| p))
             .map_err(|m| ScenarioError::new(format!("axes[{a}].path"), m))?;
-        if axis.values.is_empty() {
-            return Err(ScenarioError::new(
-                format!("axes[{a}].values"),
-                "must list at least one value, got none",
-            ));
-        }
         if let Some(extent) = axis.cube_extent {
             if axis.path != CUBE_N_PATH {
                 return Err(ScenarioError::new(
@@ -216,12 +217,22 @@ pub(super) fn check_axes(
     Ok(paths)
 }
 
-pub(super) fn count_points(axes: &[SweepAxis]) -> Result<usize, ScenarioError> {
-    axes.iter()
-        .try_fold(1_usize, |n, a| n.checked_mul(a.values.len()))
+/// The product of the dimension lengths (the Monte Carlo axes count once, with their samples).
+pub(super) fn count_points(axes: &ResolvedAxes) -> Result<usize, ScenarioError> {
+    let lens: Vec<usize> = axes
+        .dims
+        .iter()
+        .map(|dim| {
+            dim.first()
+                .and_then(|&a| axes.values.get(a))
+                .map_or(0, Vec::len)
+        })
+        .collect();
+    lens.iter()
+        .try_fold(1_usize, |n, &len| n.checked_mul(len))
         .filter(|&n| n <= MAX_POINTS)
         .ok_or_else(|| {
-            let lens: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+            let lens: Vec<String> = lens.iter().map(ToString::to_string).collect();
             ScenarioError::new(
                 "axes",
                 format!(

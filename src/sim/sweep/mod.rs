@@ -50,19 +50,23 @@
 //!
 //! Modules: [`file`] the sweep-file format, [`spec`] the validated sweep, [`expand`] its points,
 //! [`blame`] which axis value or override an invalid point comes from, [`summary`] the CSV
-//! summary, [`field_path`] the dotted paths, [`incremental`] a sweep run a step budget at a time.
+//! summary, [`field_path`] the dotted paths, [`incremental`] a sweep run a step budget at a time,
+//! [`monte_carlo`] axes drawn from a distribution, [`stats`] statistics over the points.
 
 pub mod blame;
 pub mod expand;
 pub mod field_path;
 pub mod file;
 pub mod incremental;
+pub mod monte_carlo;
 pub mod spec;
+pub mod stats;
 pub mod summary;
 
 pub use expand::SweepPoint;
 pub use field_path::FieldPath;
 pub use incremental::{IncrementalSweep, SweepProgress, SweepState};
+pub use monte_carlo::{Distribution, SplitMix64};
 pub use spec::{SweepAxis, SweepBase, SweepSpec};
 pub use summary::{
     METRIC_COLUMNS, STATIC_COLUMNS, SummaryColumn, SummaryRow, summary_csv, summary_header,

@@ -2,6 +2,7 @@
 //! points in [`super::expand`]).
 
 use super::expand::{check_axes, count_points, label_keys};
+use super::monte_carlo::{Distribution, resolve};
 use super::{FieldPath, quoted};
 use crate::limits;
 use crate::scenario::{Scenario, ScenarioError};
@@ -14,11 +15,27 @@ use serde_json::Value;
 pub struct SweepAxis {
     /// Dotted scenario field path, e.g. `rkhs.length_scale`.
     pub path: String,
-    /// The values, in sweep order (JSON values of the field's type).
+    /// The values, in sweep order (JSON values of the field's type); empty on a Monte Carlo axis.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub values: Vec<Value>,
     /// Fixed cube extent `E` [m/s] (only on `rkhs.cube.n_per_axis`): spacing `E/(n − 1)`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cube_extent: Option<f64>,
+    /// Monte Carlo: uniform on `[lo, hi)` ([`super::monte_carlo`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uniform: Option<[f64; 2]>,
+    /// Monte Carlo: normal `[mean, sd]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<[f64; 2]>,
+    /// Monte Carlo: log-uniform on `[lo, hi)`, `0 < lo`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub log_uniform: Option<[f64; 2]>,
+    /// Monte Carlo: the number of draws (the same on every Monte Carlo axis of a sweep).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<u64>,
+    /// Monte Carlo: the seed of this axis's SplitMix64 stream.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
 }
 
 impl SweepAxis {
@@ -28,7 +45,30 @@ impl SweepAxis {
             path: path.into(),
             values,
             cube_extent: None,
+            uniform: None,
+            normal: None,
+            log_uniform: None,
+            samples: None,
+            seed: None,
         }
+    }
+
+    /// A Monte Carlo axis: `samples` draws of `distribution` from the stream of `seed`.
+    pub fn monte_carlo(
+        path: impl Into<String>,
+        distribution: Distribution,
+        samples: u64,
+        seed: u64,
+    ) -> Self {
+        let mut axis = Self::new(path, Vec::new());
+        match distribution {
+            Distribution::Uniform { lo, hi } => axis.uniform = Some([lo, hi]),
+            Distribution::Normal { mean, sd } => axis.normal = Some([mean, sd]),
+            Distribution::LogUniform { lo, hi } => axis.log_uniform = Some([lo, hi]),
+        }
+        axis.samples = Some(samples);
+        axis.seed = Some(seed);
+        axis
     }
 
     /// Ties `rkhs.cube.spacing` to `extent / (n − 1)` (SPEC §15: 0.8).
@@ -57,6 +97,12 @@ pub struct SweepSpec {
     pub(super) base: Scenario,
     pub(super) overrides: Vec<(String, Value)>,
     pub(super) axes: Vec<SweepAxis>,
+    /// `axis_values[a]`: the values of axis `a`, listed or drawn.
+    pub(super) axis_values: Vec<Vec<Value>>,
+    /// The dimensions of the product, slowest first, each listing its axes (the Monte Carlo axes
+    /// share one).
+    pub(super) dims: Vec<Vec<usize>>,
+    pub(super) monte_carlo: Vec<bool>,
     pub(super) axis_paths: Vec<FieldPath>,
     pub(super) label_keys: Vec<String>,
     /// The base with the overrides applied, every field spelled out.
@@ -86,8 +132,9 @@ impl SweepSpec {
                 .map_err(|m| ScenarioError::new(at(), m))?;
         }
         let axis_paths = check_axes(&axes, &template)?;
-        let n_points = count_points(&axes)?;
-        check_expanded_size(&prepared, &axes, n_points)?;
+        let resolved = resolve(&axes)?;
+        let n_points = count_points(&resolved)?;
+        check_expanded_size(&prepared, &resolved.values, n_points)?;
         let label_keys = label_keys(&axes);
         let spec = Self {
             name: name.to_owned(),
@@ -96,6 +143,9 @@ impl SweepSpec {
             base,
             overrides,
             axes,
+            axis_values: resolved.values,
+            dims: resolved.dims,
+            monte_carlo: resolved.monte_carlo,
             axis_paths,
             label_keys,
             prepared,
@@ -143,7 +193,17 @@ impl SweepSpec {
         self.axes.iter().map(|a| a.path.as_str()).collect()
     }
 
-    /// Number of points (the product of the axis lengths).
+    /// The values of axis `a` (listed, or drawn for a Monte Carlo axis); empty past the last axis.
+    pub fn axis_values(&self, a: usize) -> &[Value] {
+        self.axis_values.get(a).map_or(&[], Vec::as_slice)
+    }
+
+    /// Whether axis `a` is a Monte Carlo axis (drawn, not listed).
+    pub fn is_monte_carlo(&self, a: usize) -> bool {
+        self.monte_carlo.get(a).copied().unwrap_or(false)
+    }
+
+    /// Number of points (the product of the dimension lengths; the Monte Carlo axes share one).
     pub fn n_points(&self) -> usize {
         self.n_points
     }
@@ -160,13 +220,13 @@ pub(super) fn scenario_value(s: &Scenario) -> Result<Value, ScenarioError> {
 /// plus the largest value of every axis.
 fn check_expanded_size(
     prepared: &Value,
-    axes: &[SweepAxis],
+    axis_values: &[Vec<Value>],
     n_points: usize,
 ) -> Result<(), ScenarioError> {
     let text_len = |v: &Value| serde_json::to_string(v).map_or(0, |t| t.len()) as u64;
-    let largest_values: u64 = axes
+    let largest_values: u64 = axis_values
         .iter()
-        .map(|a| a.values.iter().map(text_len).max().unwrap_or(0))
+        .map(|values| values.iter().map(text_len).max().unwrap_or(0))
         .sum();
     let point_bytes = text_len(prepared).saturating_add(largest_values);
     let total = (n_points as u64).saturating_mul(point_bytes);

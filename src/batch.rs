@@ -6,19 +6,32 @@
 //! depend on the number of threads — only `wall_time_s` and `normalized_run_time` do (and they
 //! grow when the threads share cores). Results come back in point order.
 //!
-//! Output directory layout ([`run_sweep_to_dir`]):
+//! Output directory layout ([`run_sweep_to_dir`], [`run_sweep_into`]):
 //! * `sweep.json` — the sweep, self-contained (base scenario inline), written first;
 //! * `<index>_<label>.json` — one SPEC §13 result per point, written as each point finishes;
-//! * `summary.csv` — one row per point ([`crate::sim::sweep::summary`]), streamed at the end.
+//! * `summary.csv` — one row per point ([`crate::sim::sweep::summary`]), written at the end, and
+//!   `summary_stats.csv` ([`crate::sim::sweep::stats`]);
+//! * a shard ([`shard`]) writes `summary-shard-K-of-M.csv` (its rows) instead of the two, and its
+//!   manifest `shard-K-of-M.json`; [`merge`] joins shards into the files of a single run.
+//!
+//! Every file is written atomically ([`files::write_atomic`]). A run into a directory that holds
+//! results of the same sweep keeps the complete ones ([`resume`]) unless told to rerun all.
 //!
 //! How the progress is shown is the caller's business ([`SweepEvent`]; the CLI draws a bar).
 
+pub mod files;
+pub mod merge;
+pub mod resume;
+pub mod shard;
+
 use crate::input::read_document;
 use crate::sim::limits;
+use crate::sim::sweep::stats::stats_csv;
 use crate::sim::sweep::{SweepPoint, SweepSpec, write_summary_csv};
 use crate::sim::{RunResult, ScenarioError, run};
+use files::{io_error, is_temp_name, write_atomic, write_atomic_with};
+use shard::{Manifest, Shard, parse_manifest_name, sweep_file_text};
 use std::fmt;
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
@@ -37,6 +50,8 @@ pub enum BatchError {
     },
     /// The thread pool could not be built.
     ThreadPool(String),
+    /// Shards cannot be merged (another sweep, a missing or duplicated shard, a missing point).
+    Merge(String),
 }
 
 impl fmt::Display for BatchError {
@@ -45,6 +60,7 @@ impl fmt::Display for BatchError {
             Self::Sweep(e) => write!(f, "{e}"),
             Self::Io { path, message } => write!(f, "cannot write {}: {message}", path.display()),
             Self::ThreadPool(m) => write!(f, "cannot start the worker threads: {m}"),
+            Self::Merge(m) => write!(f, "{m}"),
         }
     }
 }
@@ -90,18 +106,33 @@ pub enum SweepEvent<'a> {
     Finished(PointDone<'a>),
 }
 
+/// How [`run_sweep_into`] treats the output directory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DirOptions {
+    /// Run only this shard's points, and write its manifest instead of the summaries.
+    pub shard: Option<Shard>,
+    /// Run every point again, even those with a complete result of the same sweep.
+    pub force: bool,
+}
+
 /// The files a sweep wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepOutput {
     /// The output directory.
     pub out_dir: PathBuf,
-    /// The points, in order.
+    /// The points run or kept (a shard's only), in order.
     pub points: Vec<SweepPoint>,
+    /// Indices of the points whose complete result was kept from an earlier run (not run again).
+    pub resumed: Vec<usize>,
+    /// The shard's manifest, for a shard run.
+    pub manifest_file: Option<PathBuf>,
+    /// `summary_stats.csv` (not for a shard).
+    pub stats_file: Option<PathBuf>,
     /// `results[i]` belongs to `points[i]`.
     pub results: Vec<RunResult>,
     /// `point_files[i]` holds `results[i]`.
     pub point_files: Vec<PathBuf>,
-    /// `summary.csv`.
+    /// `summary.csv` (`summary-shard-K-of-M.csv` for a shard).
     pub summary_file: PathBuf,
     /// `sweep.json`.
     pub spec_file: PathBuf,
@@ -145,58 +176,149 @@ pub fn run_sweep(
     })
 }
 
-/// Runs the sweep and writes `sweep.json`, one result file per point and `summary.csv` into
-/// `out_dir` (created if missing; files of the same names are replaced, other files are left).
+/// Runs the sweep and writes `sweep.json`, one result file per point, `summary.csv` and
+/// `summary_stats.csv` into `out_dir` (created if missing; files of the same names are replaced,
+/// other files are left; complete results of the same sweep are kept: [`run_sweep_into`]).
 pub fn run_sweep_to_dir(
     spec: &SweepSpec,
     out_dir: &Path,
     jobs: usize,
     on_event: impl Fn(&SweepEvent<'_>) + Sync,
 ) -> Result<SweepOutput, BatchError> {
+    run_sweep_into(spec, out_dir, jobs, DirOptions::default(), on_event)
+}
+
+/// [`run_sweep_to_dir`] with a shard and `--force` (see [`DirOptions`] and the module
+/// documentation). The points of the shard whose result file is complete and of the same sweep
+/// are kept, not run ([`resume`]), unless `options.force`.
+pub fn run_sweep_into(
+    spec: &SweepSpec,
+    out_dir: &Path,
+    jobs: usize,
+    options: DirOptions,
+    on_event: impl Fn(&SweepEvent<'_>) + Sync,
+) -> Result<SweepOutput, BatchError> {
     let start = Instant::now();
-    let points = spec.points()?;
+    let mut points = spec.points()?;
+    if let Some(shard) = options.shard {
+        points.retain(|p| shard.has(p.index));
+    }
     std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, &e))?;
+    // Before sweep.json is replaced: is what is there this sweep?
+    let resumable = !options.force && resume::same_sweep(spec, out_dir);
     let spec_file = out_dir.join("sweep.json");
-    write(&spec_file, spec.to_json_pretty() + "\n")?;
+    write_atomic(&spec_file, sweep_file_text(spec).as_bytes())?;
+    let n = spec.n_points();
     let point_files: Vec<PathBuf> = points
         .iter()
-        .map(|p| out_dir.join(format!("{}.json", p.file_stem(points.len()))))
+        .map(|p| out_dir.join(format!("{}.json", p.file_stem(n))))
         .collect();
-    let results = run_points(&points, jobs, |event| {
+    let kept: Vec<Option<RunResult>> = points
+        .iter()
+        .zip(&point_files)
+        .map(|(p, f)| resumable.then(|| resume::complete_result(p, f)).flatten())
+        .collect();
+    let to_run: Vec<SweepPoint> = points
+        .iter()
+        .zip(&kept)
+        .filter(|(_, k)| k.is_none())
+        .map(|(p, _)| p.clone())
+        .collect();
+    let mut ran = run_points(&to_run, jobs, |event| {
         if let SweepEvent::Finished(done) = event
-            && let Some(file) = point_files.get(done.point.index)
+            && let Ok(at) = points.binary_search_by_key(&done.point.index, |p| p.index)
         {
-            write(file, done.result.to_json_pretty() + "\n")?;
+            let text = done.result.to_json_pretty() + "\n";
+            write_atomic(&point_files[at], text.as_bytes())?;
         }
         on_event(event);
         Ok(())
-    })?;
-    let summary_file = out_dir.join("summary.csv");
-    write_summary(&summary_file, &spec.axis_paths(), &points, &results)?;
-    let ours: Vec<&PathBuf> = point_files
+    })?
+    .into_iter();
+    let resumed: Vec<usize> = points
         .iter()
-        .chain([&spec_file, &summary_file])
+        .zip(&kept)
+        .filter(|(_, k)| k.is_some())
+        .map(|(p, _)| p.index)
         .collect();
-    let other_files = std::fs::read_dir(out_dir)
-        .map(|entries| {
-            let mut others: Vec<PathBuf> = entries
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| !ours.contains(&p))
-                .collect();
-            others.sort();
-            others
+    let results: Vec<RunResult> = kept
+        .into_iter()
+        .map(|k| k.or_else(|| ran.next()))
+        .collect::<Option<_>>()
+        .ok_or_else(|| BatchError::Merge("a point's result went missing".to_owned()))?;
+    let axis_paths = spec.axis_paths();
+    let summary = |path: &Path| {
+        write_atomic_with(path, |out| {
+            write_summary_csv(out, &axis_paths, &points, &results)
         })
-        .unwrap_or_default();
+    };
+    let (summary_file, stats_file, manifest_file) = match options.shard {
+        Some(shard) => {
+            let summary_file = out_dir.join(format!("summary-{}", shard.manifest_name()));
+            let summary_file = summary_file.with_extension("csv");
+            summary(&summary_file)?;
+            let manifest = out_dir.join(shard.manifest_name());
+            let text = Manifest::new(spec, shard).to_json_pretty();
+            write_atomic(&manifest, text.as_bytes())?;
+            (summary_file, None, Some(manifest))
+        }
+        None => {
+            let summary_file = out_dir.join("summary.csv");
+            summary(&summary_file)?;
+            let stats_file = out_dir.join("summary_stats.csv");
+            let stats = stats_csv(&spec.stats(&points, &results));
+            write_atomic(&stats_file, stats.as_bytes())?;
+            (summary_file, Some(stats_file), None)
+        }
+    };
     Ok(SweepOutput {
         out_dir: out_dir.to_owned(),
+        other_files: other_files(out_dir, spec),
         points,
+        resumed,
+        manifest_file,
+        stats_file,
         results,
         point_files,
         summary_file,
         spec_file,
-        other_files,
         wall_time_s: start.elapsed().as_secs_f64(),
     })
+}
+
+/// Files in `dir` that no run of this sweep writes (left from an earlier, other run): not the
+/// point files of any of its points, `sweep.json`, the summaries, shard manifests and summaries,
+/// nor temporary files.
+fn other_files(dir: &Path, spec: &SweepSpec) -> Vec<PathBuf> {
+    let n = spec.n_points();
+    // As in `SweepPoint::file_stem`: the index zero-padded to the width of the last one.
+    let index_width = n.saturating_sub(1).max(1).to_string().len();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let is_ours = |name: &str| {
+        ["sweep.json", "summary.csv", "summary_stats.csv"].contains(&name)
+            || is_temp_name(name)
+            || parse_manifest_name(name).is_some()
+            || name
+                .strip_prefix("summary-")
+                .and_then(|r| r.strip_suffix(".csv"))
+                .is_some_and(|r| parse_manifest_name(&format!("{r}.json")).is_some())
+            || point_index(name).is_some_and(|(i, width)| i < n && width == index_width)
+    };
+    let mut others: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| !is_ours(&e.file_name().to_string_lossy()))
+        .map(|e| e.path())
+        .collect();
+    others.sort();
+    others
+}
+
+/// The index of a point file name `<index>_<label>.json`, and the width it is written in.
+fn point_index(name: &str) -> Option<(usize, usize)> {
+    let digits = name.strip_suffix(".json")?.split_once('_')?.0;
+    Some((digits.parse().ok()?, digits.len()))
 }
 
 /// Runs `points` on `jobs` threads; `on_event` may fail (e.g. writing a file), which stops the
@@ -257,29 +379,4 @@ fn map_points(
     run_point: impl Fn(&SweepPoint) -> Result<RunResult, BatchError>,
 ) -> Result<Vec<RunResult>, BatchError> {
     points.iter().map(run_point).collect()
-}
-
-fn write(path: &Path, contents: String) -> Result<(), BatchError> {
-    std::fs::write(path, contents).map_err(|e| io_error(path, &e))
-}
-
-/// `summary.csv`, streamed row by row.
-fn write_summary(
-    path: &Path,
-    axis_paths: &[&str],
-    points: &[SweepPoint],
-    results: &[RunResult],
-) -> Result<(), BatchError> {
-    let file = std::fs::File::create(path).map_err(|e| io_error(path, &e))?;
-    let mut out = BufWriter::new(file);
-    write_summary_csv(&mut out, axis_paths, points, results)
-        .and_then(|()| out.flush())
-        .map_err(|e| io_error(path, &e))
-}
-
-fn io_error(path: &Path, e: &std::io::Error) -> BatchError {
-    BatchError::Io {
-        path: path.to_owned(),
-        message: e.to_string(),
-    }
 }

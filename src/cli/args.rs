@@ -2,6 +2,7 @@
 //! and help text. The app's options are here too, so `rkhs-mrac app --help` documents them and
 //! the app launcher receives them typed ([`AppArgs`]).
 
+use crate::batch::shard::Shard;
 use crate::sim::limits;
 use crate::workbench::SPEED_RANGE;
 use clap::{Args, Parser, Subcommand, value_parser};
@@ -54,6 +55,17 @@ const SWEEP_AFTER_HELP: &str = "\
 Examples:
   rkhs-mrac sweep sweeps/smoke.json
   rkhs-mrac sweep sweeps/smoke.json --jobs 2 --out results/smoke
+  rkhs-mrac sweep sweeps/smoke.json --shard 1/3 --out results/smoke
+  rkhs-mrac sweep merge results/smoke --out results/smoke
+  SLURM_ARRAY_TASK_ID=2 rkhs-mrac sweep sweeps/smoke.json --shard auto/3 --out results/smoke
+
+Cluster schedulers (Slurm arrays, Kubernetes Indexed Jobs, GNU parallel): docs/cluster.md.
+";
+
+const MERGE_AFTER_HELP: &str = "\
+Examples:
+  rkhs-mrac sweep merge results/smoke --out results/smoke
+  rkhs-mrac sweep merge shard-0 shard-1 shard-2 --out results/smoke
 ";
 
 const COMPLETIONS_AFTER_HELP: &str = "\
@@ -130,13 +142,17 @@ pub struct RunArgs {
     pub series_every: u64,
 }
 
-/// Options of `sweep`.
+/// Options of `sweep` (or its `merge` subcommand).
 #[derive(Debug, Clone, PartialEq, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct SweepArgs {
+    /// `merge`: join shards instead of running a sweep
+    #[command(subcommand)]
+    pub action: Option<SweepAction>,
     /// Sweep file (JSON, see docs/sweeps.md; `-`: standard input, a `base` path then relative to
-    /// the current directory)
-    #[arg(value_name = "SWEEP.json")]
-    pub sweep: PathBuf,
+    /// the current directory; a file named `merge`: `./merge`)
+    #[arg(value_name = "SWEEP.json", required = true)]
+    pub sweep: Option<PathBuf>,
     /// Output directory [default: sweep-results/<sweep name>]
     #[arg(short, long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -144,6 +160,69 @@ pub struct SweepArgs {
     #[arg(short, long, value_name = "N",
           value_parser = value_parser!(u64).range(1..=limits::JOBS.max))]
     pub jobs: Option<u64>,
+    /// Run only shard K of M: the points i ≡ K (mod M), plus a manifest shard-K-of-M.json for
+    /// `sweep merge`. `auto/M` takes K from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX
+    #[arg(long, value_name = "K/M", value_parser = shard_arg)]
+    pub shard: Option<ShardArg>,
+    /// Run every point again, even those whose result in the output directory is complete and
+    /// of the same sweep (which are otherwise kept: a re-run resumes)
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The subcommands of `sweep`.
+#[derive(Debug, Clone, PartialEq, Subcommand)]
+pub enum SweepAction {
+    /// Join the shards of a sweep into the output of a single run
+    ///
+    /// Reads the shard manifests (shard-K-of-M.json) and point files in each DIR — one directory
+    /// holding every shard, or one per shard — checks that they come from the same sweep (the
+    /// SHA-256 of sweep.json), that every shard is there once and every point has its result,
+    /// and writes sweep.json, the point files, summary.csv (as a single run writes it, wall times
+    /// apart) and summary_stats.csv to --out.
+    #[command(after_help = MERGE_AFTER_HELP)]
+    Merge(MergeArgs),
+}
+
+/// Options of `sweep merge`.
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct MergeArgs {
+    /// Shard output directories (each with sweep.json and shard-K-of-M.json manifests)
+    #[arg(value_name = "DIR", required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory (may be one of the DIRs)
+    #[arg(short, long, value_name = "DIR", required = true)]
+    pub out: PathBuf,
+}
+
+/// `--shard K/M` or `--shard auto/M`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShardArg {
+    /// `K/M`, checked: `K < M`.
+    Fixed(Shard),
+    /// `auto/M`: `K` from the environment when the sweep starts.
+    Auto {
+        /// `M`.
+        count: u64,
+    },
+}
+
+/// Parses `K/M` or `auto/M`.
+fn shard_arg(text: &str) -> Result<ShardArg, String> {
+    let (k, m) = text
+        .split_once('/')
+        .ok_or_else(|| format!("`{text}` is not K/M (e.g. 0/4) or auto/M"))?;
+    let count: u64 = m
+        .parse()
+        .map_err(|_| format!("M in `{text}` is not a whole number"))?;
+    if k == "auto" {
+        Shard::new(0, count)?;
+        return Ok(ShardArg::Auto { count });
+    }
+    let index: u64 = k
+        .parse()
+        .map_err(|_| format!("K in `{text}` is not a whole number or `auto`"))?;
+    Shard::new(index, count).map(ShardArg::Fixed)
 }
 
 /// Options of `app`, handed to the app launcher as they are.
@@ -245,10 +324,50 @@ mod tests {
         assert_eq!(
             cli.command,
             Some(Command::Sweep(SweepArgs {
-                sweep: "s.json".into(),
+                action: None,
+                sweep: Some("s.json".into()),
                 out: Some("dir".into()),
                 jobs: Some(2),
+                shard: None,
+                force: false,
             }))
+        );
+        let shard = |s: &str| match parse(&["sweep", "s.json", "--shard", s]) {
+            Ok(Cli {
+                command: Some(Command::Sweep(a)),
+            }) => a.shard,
+            _ => None,
+        };
+        assert_eq!(
+            shard("1/3"),
+            Some(ShardArg::Fixed(Shard::new(1, 3).unwrap()))
+        );
+        assert_eq!(shard("auto/4"), Some(ShardArg::Auto { count: 4 }));
+        for bad in ["3/3", "1/0", "x/3", "1", "auto/x", "-1/3"] {
+            assert_eq!(shard(bad), None, "{bad}");
+        }
+        let merge = parse(&["sweep", "merge", "a", "b", "--out", "c"]).expect("merge");
+        assert_eq!(
+            merge.command,
+            Some(Command::Sweep(SweepArgs {
+                action: Some(SweepAction::Merge(MergeArgs {
+                    dirs: vec!["a".into(), "b".into()],
+                    out: "c".into(),
+                })),
+                sweep: None,
+                out: None,
+                jobs: None,
+                shard: None,
+                force: false,
+            }))
+        );
+        assert!(
+            parse(&["sweep", "merge", "a"]).is_err(),
+            "merge needs --out"
+        );
+        assert!(
+            parse(&["sweep", "merge", "--out", "c"]).is_err(),
+            "merge needs a DIR"
         );
         assert!(parse(&["sweep"]).is_err());
         assert!(parse(&["sweep", "s.json", "--jobs", "0"]).is_err());

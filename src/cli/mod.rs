@@ -8,12 +8,16 @@
 //! whole help.
 
 pub mod args;
+mod merge;
 pub mod output;
 mod progress;
 mod run;
+mod stats_table;
 mod sweep;
 
-pub use args::{AppArgs, Cli, Command, CompletionsArgs, RunArgs, SweepArgs};
+pub use args::{
+    AppArgs, Cli, Command, CompletionsArgs, MergeArgs, RunArgs, ShardArg, SweepAction, SweepArgs,
+};
 
 use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{CommandFactory, Parser};
@@ -60,6 +64,10 @@ where
         None => return launch_app(&AppArgs::default()),
         Some(Command::App(options)) => return launch_app(&options),
         Some(Command::Run(a)) => run::run(&a),
+        Some(Command::Sweep(SweepArgs {
+            action: Some(SweepAction::Merge(m)),
+            ..
+        })) => merge::merge(&m),
         Some(Command::Sweep(a)) => sweep::sweep(&a),
         Some(Command::Completions(a)) => completions(&a),
     };

@@ -16,7 +16,8 @@ pub struct SweepPoint {
     /// Position in the cartesian product (first axis slowest), from 0.
     pub index: usize,
     /// `key=value` per axis, comma-separated, e.g. `n_per_axis=3,kind=sine,dead_zone=0.2`; the key
-    /// is the shortest tail of the path that tells the axes apart.
+    /// is the shortest tail of the path that tells the axes apart. The Monte Carlo axes together
+    /// are `draw=<k>` (`kind=sine,draw=17`).
     pub label: String,
     /// `(axis path, value)` per axis, in axis order.
     pub values: Vec<(String, Value)>,
@@ -74,11 +75,20 @@ impl SweepSpec {
             .zip(&choices)
             .map(|(axis, &(_, v))| (axis.path.clone(), v.clone()))
             .collect();
+        // Per dimension: `key=value` of a listed axis, `draw=<k>` for the Monte Carlo axes (their
+        // values are in the scenario and in the summary's axis columns).
         let label = self
-            .label_keys
+            .dims
             .iter()
-            .zip(&values)
-            .map(|(key, (_, v))| format!("{key}={}", value_text(v)))
+            .filter_map(|dim| {
+                let &a = dim.first()?;
+                let (j, value) = choices.get(a)?;
+                Some(if self.monte_carlo.get(a).copied().unwrap_or(false) {
+                    format!("draw={j}")
+                } else {
+                    format!("{}={}", self.label_keys.get(a)?, value_text(value))
+                })
+            })
             .collect::<Vec<_>>()
             .join(",");
 

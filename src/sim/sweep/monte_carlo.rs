@@ -27,6 +27,9 @@
 //!   `ln`, `exp` and `cos` come from the `libm` crate (a pure-Rust port of musl's), not the
 //!   platform's maths library, so the same file gives bit-identical draws natively, on WASI and in
 //!   the browser.
+//! * **Labels.** The Monte Carlo axes together add `draw=<k>` to a point's label
+//!   (`kind=sine,draw=17`); the drawn values are in its scenario and in the summary's axis
+//!   columns.
 //! * A drawn value that the scenario refuses (a negative mass from a wide normal) is reported
 //!   against its draw: `axes[0].normal (draw 17): …`.
 
@@ -369,6 +372,7 @@ mod tests {
             assert_eq!(p.scenario.plant.mass_kg, mass[k]);
             assert_eq!(p.scenario.rkhs.length_scale, ell[k]);
             assert_eq!(s.stats_group(&p), ["kind=sine", "kind=square"][p.index / 3]);
+            assert_eq!(p.label, format!("{},draw={k}", s.stats_group(&p)));
         }
         // The file written back keeps the distributions, not the drawn values.
         let again = super::super::SweepSpec::from_json(&s.to_json_pretty()).unwrap();

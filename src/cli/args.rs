@@ -55,10 +55,11 @@ const SWEEP_AFTER_HELP: &str = "\
 Examples:
   rkhs-mrac sweep sweeps/smoke.json
   rkhs-mrac sweep sweeps/smoke.json --jobs 2 --out results/smoke
-  rkhs-mrac sweep sweeps/smoke.json --shard 1/3 --out results/smoke
-  rkhs-mrac sweep merge results/smoke --out results/smoke
-  SLURM_ARRAY_TASK_ID=2 rkhs-mrac sweep sweeps/smoke.json --shard auto/3 --out results/smoke
+  for k in 0 1 2; do rkhs-mrac sweep sweeps/smoke.json --shard $k/3 --out results/shards; done
+  rkhs-mrac sweep merge results/shards --out results/merged
+  SLURM_ARRAY_TASK_ID=1 rkhs-mrac sweep sweeps/smoke.json --shard auto/3 --out results/shards
 
+A re-run into the same --out keeps the points whose result is complete (--force reruns them).
 Cluster schedulers (Slurm arrays, Kubernetes Indexed Jobs, GNU parallel): docs/cluster.md.
 ";
 

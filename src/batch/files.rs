@@ -42,7 +42,20 @@ fn temp_path(path: &Path) -> PathBuf {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+    path.with_file_name(format!(".{name}.tmp-{}", process_id()))
+}
+
+/// The process id (native), which keeps concurrent shards' temporary files apart.
+#[cfg(not(target_arch = "wasm32"))]
+fn process_id() -> u32 {
+    std::process::id()
+}
+
+/// WASI has no process ids (`std::process::id` panics there): one fixed name, so two WASI shards
+/// must not write into the same directory at the same time.
+#[cfg(target_arch = "wasm32")]
+fn process_id() -> u32 {
+    0
 }
 
 /// A [`BatchError::Io`] for `path`.

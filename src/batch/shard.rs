@@ -240,15 +240,15 @@ mod tests {
             sweep_sha256: "0".into(),
             shard: 1,
             shards: 3,
-            points_total: 7,
+            points_total: 8,
             points: vec![1, 4],
             tool: tool_version(),
         };
         let e = Manifest::from_json(&m.to_json_pretty()).unwrap_err();
-        assert!(e.starts_with("points: shard 1/3 of 7 points"), "{e}");
+        assert!(e.starts_with("points: shard 1/3 of 8 points"), "{e}");
         let good = Manifest {
             points: vec![1, 4],
-            points_total: 6,
+            points_total: 7,
             ..m
         };
         assert_eq!(Manifest::from_json(&good.to_json_pretty()).unwrap(), good);

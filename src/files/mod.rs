@@ -4,6 +4,7 @@
 
 pub mod png;
 pub mod series_csv;
+pub mod summary_csv;
 
 pub use series_csv::{series_columns, series_csv};
 

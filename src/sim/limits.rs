@@ -154,6 +154,15 @@ pub const SHARE_FRAGMENT_CHARS: Limit = Limit {
     why: "characters of a share link",
 };
 
+/// Cells of a `summary.csv` imported into the Analysis tab (rows × columns): each is held as a
+/// string (a 16 MiB file of real summaries has ≈14 000 rows × 126 columns ≈ 1.8 million).
+pub const SUMMARY_CELLS: Limit = Limit {
+    name: "SUMMARY_CELLS",
+    source: "imported summary.csv (rows × columns)",
+    max: 2_000_000,
+    why: "cells of an imported summary table",
+};
+
 /// Worker threads of a sweep (`--jobs`).
 pub const JOBS: Limit = Limit {
     name: "JOBS",
@@ -176,6 +185,7 @@ pub const ALL: &[&Limit] = &[
     &SERIES_CELLS,
     &DOCUMENT_BYTES,
     &SHARE_FRAGMENT_CHARS,
+    &SUMMARY_CELLS,
     &JOBS,
 ];
 

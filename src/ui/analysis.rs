@@ -115,6 +115,8 @@ pub struct AnalysisState {
     pub run: Option<SweepRun>,
     /// Why the last sweep could not start.
     pub error: Option<String>,
+    /// An imported `summary.csv` ([`super::analysis_import`]).
+    pub import: super::analysis_import::SummaryImport,
 }
 
 impl Default for AnalysisState {
@@ -124,6 +126,7 @@ impl Default for AnalysisState {
             quick: cfg!(target_arch = "wasm32"),
             run: None,
             error: None,
+            import: Default::default(),
         }
     }
 }
@@ -266,6 +269,7 @@ fn axis_labels(experiment: Experiment) -> (&'static str, &'static str) {
 
 /// Draws the panel.
 pub fn analysis_ui(ui: &mut egui::Ui, state: &mut AnalysisState) {
+    super::analysis_import::summary_import_ui(ui, &mut state.import);
     sweep_controls_ui(ui, state);
     if let Some(e) = &state.error {
         ui.colored_label(theme::WARNING, e);

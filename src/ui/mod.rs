@@ -2,6 +2,7 @@
 //! issued; [`crate::workbench::Workbench::apply`] is where they take effect.
 
 pub mod analysis;
+pub mod analysis_import;
 pub mod controls;
 pub mod file_menu;
 pub mod labels;

@@ -10,7 +10,7 @@
 //! later: the PNG, because the screenshot of a frame arrives after it was painted, and the
 //! browser's upload, whose file is read asynchronously. [`FileMenu::poll`] completes them.
 
-mod platform;
+pub(crate) mod platform;
 
 use self::platform::{FileKind, HAS_PAGE_ADDRESS, Opened, Outcome, Platform};
 use crate::egui;

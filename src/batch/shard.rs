@@ -169,11 +169,11 @@ impl Manifest {
         let listed = m.points.iter().map(|&i| i as usize);
         if m.points.len() != expected.len() || !listed.eq(expected.iter().copied()) {
             return Err(format!(
-                "points: shard {shard} of {} points must list the points i ≡ {} (mod {}), {} of them",
-                m.points_total,
-                shard.index,
-                shard.count,
-                expected.len()
+                "points: shard {shard} of {total} points must list the points i with i mod {count} = {index}, {n} of them",
+                total = m.points_total,
+                count = shard.count,
+                index = shard.index,
+                n = expected.len()
             ));
         }
         Ok(m)

@@ -268,7 +268,7 @@ fn mc_counts(a: usize, axis: &SweepAxis) -> Result<(u64, u64), ScenarioError> {
     let seed = axis.seed.ok_or_else(|| {
         ScenarioError::new(
             format!("axes[{a}].seed"),
-            "is required with a distribution (any integer from 0 to 2⁶⁴ − 1)",
+            "is required with a distribution (any integer from 0 to 18446744073709551615)",
         )
     })?;
     Ok((samples, seed))

@@ -377,6 +377,7 @@ fn shipped_sweeps_expand_to_the_spec_point_counts() {
         ("cube_size", 36),
         ("dead_zone", 45),
         ("length_scale", 72),
+        ("robustness_mass_drag", 400),
         ("run_time_vs_centers", 4),
         ("smoke", 3),
         ("v2_actuators", 36),
@@ -405,7 +406,11 @@ fn shipped_sweeps_expand_to_the_spec_point_counts() {
             *spec.base_source(),
             SweepBase::File("../scenarios/sine__rkhs_cube.json".into())
         );
-        let horizon = if name == "smoke" { 2.0 } else { 40.0 };
+        let horizon = match name {
+            "smoke" => 2.0,
+            "robustness_mass_drag" => 20.0,
+            _ => 40.0,
+        };
         assert!(
             pts.iter().all(|p| p.scenario.horizon_s == horizon),
             "{name}: horizon"

@@ -99,6 +99,15 @@ pub const SWEEP_POINTS: Limit = Limit {
     why: "points of one sweep",
 };
 
+/// Draws of a Monte Carlo axis (`samples`): the draws are made and held when the sweep is read,
+/// before the points are counted against [`SWEEP_POINTS`].
+pub const MC_SAMPLES: Limit = Limit {
+    name: "MC_SAMPLES",
+    source: "axes[i].samples",
+    max: 100_000,
+    why: "draws of one Monte Carlo axis",
+};
+
 /// Axes of a sweep: every pair is checked for overlap (`O(axes²)`), and no more than a few dozen
 /// fields can be swept independently anyway (SPEC §15's sweeps have three).
 pub const SWEEP_AXES: Limit = Limit {
@@ -145,6 +154,15 @@ pub const SHARE_FRAGMENT_CHARS: Limit = Limit {
     why: "characters of a share link",
 };
 
+/// Cells of a `summary.csv` imported into the Analysis tab (rows × columns): each is held as a
+/// string (a 16 MiB file of real summaries has ≈14 000 rows × 126 columns ≈ 1.8 million).
+pub const SUMMARY_CELLS: Limit = Limit {
+    name: "SUMMARY_CELLS",
+    source: "imported summary.csv (rows × columns)",
+    max: 2_000_000,
+    why: "cells of an imported summary table",
+};
+
 /// Worker threads of a sweep (`--jobs`).
 pub const JOBS: Limit = Limit {
     name: "JOBS",
@@ -161,11 +179,13 @@ pub const ALL: &[&Limit] = &[
     &STEPS,
     &DIAGNOSTIC_PAIRS,
     &SWEEP_POINTS,
+    &MC_SAMPLES,
     &SWEEP_AXES,
     &SWEEP_EXPANDED_BYTES,
     &SERIES_CELLS,
     &DOCUMENT_BYTES,
     &SHARE_FRAGMENT_CHARS,
+    &SUMMARY_CELLS,
     &JOBS,
 ];
 

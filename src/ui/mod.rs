@@ -2,6 +2,7 @@
 //! issued; [`crate::workbench::Workbench::apply`] is where they take effect.
 
 pub mod analysis;
+pub mod analysis_import;
 pub mod controls;
 pub mod extensions_panel;
 pub mod field;

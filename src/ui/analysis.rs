@@ -33,11 +33,23 @@ pub enum Experiment {
     RunTime,
     /// `sweeps/dead_zone.json`: SSE against the dead-zone width, MRAC vs RKHS.
     DeadZone,
+    /// `sweeps/v2_growth_threshold.json`: SSE against the growth threshold P̄ (SPEC §22), growing
+    /// from the cube or from one centre.
+    GrowthThreshold,
+    /// `sweeps/v2_inner_rkhs.json`: the rotational SSE against the inner dead zone, per inner
+    /// RKHS rate γ_N,rot (SPEC §20; γ_N,rot = 0 is plain MRAC).
+    InnerRkhs,
 }
 
 impl Experiment {
     /// All, in menu order.
-    pub const ALL: [Self; 3] = [Self::FillDistance, Self::RunTime, Self::DeadZone];
+    pub const ALL: [Self; 5] = [
+        Self::FillDistance,
+        Self::RunTime,
+        Self::DeadZone,
+        Self::GrowthThreshold,
+        Self::InnerRkhs,
+    ];
 
     /// Menu label.
     pub fn label(self) -> &'static str {
@@ -45,6 +57,8 @@ impl Experiment {
             Self::FillDistance => "Steady-state error vs fill distance (cube size)",
             Self::RunTime => "Run time vs number of centres",
             Self::DeadZone => "Steady-state error vs dead-zone width",
+            Self::GrowthThreshold => "Steady-state error vs growth threshold (§22)",
+            Self::InnerRkhs => "Rotational error vs inner dead zone, inner RKHS (§20)",
         }
     }
 
@@ -62,6 +76,14 @@ impl Experiment {
             Self::DeadZone => (
                 "dead_zone.json",
                 include_str!("../../sweeps/dead_zone.json"),
+            ),
+            Self::GrowthThreshold => (
+                "v2_growth_threshold.json",
+                include_str!("../../sweeps/v2_growth_threshold.json"),
+            ),
+            Self::InnerRkhs => (
+                "v2_inner_rkhs.json",
+                include_str!("../../sweeps/v2_inner_rkhs.json"),
             ),
         }
     }
@@ -244,6 +266,32 @@ pub fn curves(
                 ),
                 [s.outer_loop.dead_zone, m.steady_state_error],
             ),
+            Experiment::GrowthThreshold => (
+                format!(
+                    "{}, d = {}",
+                    labels::controller_label(s.controller.kind),
+                    s.outer_loop.dead_zone
+                ),
+                theme::controller_color(s.controller.kind).gamma_multiply(
+                    if s.outer_loop.dead_zone >= 0.1 {
+                        1.0
+                    } else {
+                        0.6
+                    },
+                ),
+                [s.rkhs.growth.power_threshold, m.steady_state_error],
+            ),
+            Experiment::InnerRkhs => {
+                let gamma = s.inner_loop.rkhs.gamma;
+                (
+                    format!("γ_N,rot = {gamma}, {}", s.disturbance.kind.as_str()),
+                    // Brighter for a faster inner rate (0, 1e2, 1e3, 1e4 in the shipped file).
+                    theme::disturbance_color(s.disturbance.kind).gamma_multiply(
+                        (0.4 + 0.15 * (gamma.max(1.0).log10())).min(1.0) as f32,
+                    ),
+                    [s.inner_loop.dead_zone, m.steady_state_error_rot],
+                )
+            }
         };
         match out.iter_mut().find(|(n, _, _)| *n == name) {
             Some((_, _, pts)) => pts.push(point),
@@ -264,6 +312,8 @@ fn axis_labels(experiment: Experiment) -> (&'static str, &'static str) {
             "normalized run time (wall / simulated)",
         ),
         Experiment::DeadZone => ("dead-zone width d", "steady-state ‖e‖"),
+        Experiment::GrowthThreshold => ("growth threshold P̄ (power function)", "steady-state ‖e‖"),
+        Experiment::InnerRkhs => ("inner dead zone d_rot", "steady-state ‖e_ω‖ [rad/s]"),
     }
 }
 
@@ -410,4 +460,38 @@ fn results_table_ui(ui: &mut egui::Ui, run: &SweepRun) {
                     }
                 });
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::sweep::{IncrementalSweep, SweepState};
+
+    /// Every experiment's shipped sweep builds with the app's embedded scenario, and its first
+    /// points (quick horizon) give a curve point at the swept value.
+    #[test]
+    fn every_experiment_runs_and_plots() {
+        for e in Experiment::ALL {
+            let spec = e.spec(true).unwrap_or_else(|err| panic!("{}: {err}", e.label()));
+            let mut sweep = IncrementalSweep::new(&spec).expect("points");
+            let t0 = std::time::Instant::now();
+            while sweep.results().is_empty() && *sweep.state() == SweepState::Running {
+                sweep.advance(20_000, || t0.elapsed().as_secs_f64());
+            }
+            let curves = curves(e, sweep.results());
+            assert!(
+                curves.iter().map(|(_, _, p)| p.len()).sum::<usize>() >= 1,
+                "{}: no curve point from {} results",
+                e.label(),
+                sweep.results().len()
+            );
+            for (name, _, points) in &curves {
+                assert!(
+                    points.iter().all(|p| p[0].is_finite() && p[1].is_finite()),
+                    "{}: {name}",
+                    e.label()
+                );
+            }
+        }
+    }
 }

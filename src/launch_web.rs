@@ -12,9 +12,14 @@ pub fn start() {
         let document = web_sys::window().and_then(|w| w.document());
         let Some(document) = document else { return };
         if let Some(button) = document.get_element_by_id("reset_button") {
-            // eframe keeps the app's settings under `APP_KEY` and egui's memory (windows,
-            // focus) under "egui_memory_ron" (eframe's web storage; not exported).
-            let keys = format!("{} egui_memory_ron", eframe::APP_KEY);
+            // The app's settings (JSON, `persistence::SETTINGS_KEY`), an earlier version's RON
+            // settings under eframe's `APP_KEY`, and egui's memory, which eframe keeps under
+            // "egui_memory_ron" when its persistence feature is on (not exported).
+            let keys = format!(
+                "{} {} egui_memory_ron",
+                rkhs_mrac::app::persistence::SETTINGS_KEY,
+                eframe::APP_KEY
+            );
             button.set_attribute("data-storage-keys", &keys).ok();
         }
         let canvas = document

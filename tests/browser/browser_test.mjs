@@ -275,6 +275,7 @@ async function craftedLink() {
 async function startAfreshButton() {
   await page.evaluate(() => {
     window.localStorage.setItem('app', '(saved by the test)');
+    window.localStorage.setItem('rkhs-mrac.settings.json', '(saved by the test)');
     window.history.replaceState(null, '', window.location.pathname + '#s1=%25%25%25');
     window.rkhsMracShowPanic('The app panicked', 'a crash staged by the browser test');
   });
@@ -282,7 +283,7 @@ async function startAfreshButton() {
   await page.click('#reset_button');
   await reloaded;
   const after = await page.evaluate(() => ({
-    saved: window.localStorage.getItem('app'),
+    saved: window.localStorage.getItem('app') ?? window.localStorage.getItem('rkhs-mrac.settings.json'),
     hash: window.location.hash,
   }));
   // Read before the app starts again: the page's own script has removed the keys by then.

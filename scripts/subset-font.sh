@@ -18,8 +18,10 @@
 # The UI's characters are every non-ASCII character of a string or char literal in src/ (the
 # labels, and the core's messages that the UI shows). tests/fonts.rs fails when one of them has
 # no glyph, or would come from another font than with egui's whole default fonts: run this then.
-# Each subset keeps its hinting instructions and layout tables (kerning, mark positioning), so a
-# kept glyph renders exactly as from the whole font. Ubuntu Light is renamed "Ubuntu Light
+# Each subset keeps its layout tables (kerning, mark positioning) but not the TrueType hinting
+# instructions: epaint then hints with skrifa's autohinter (its HintingInstance falls back to it),
+# and the three subsets are 60 kB gzipped instead of 117 kB — what brought the web bundle back
+# under its 2 MB gzipped limit after the SPEC v2 UI landed (docs/web.md). Ubuntu Light is renamed "Ubuntu Light
 # derivative rkhs-mrac", as its licence (UFL 1.0, §2c) asks of a modified version.
 #
 # Needs python3 (pyftsubset from PyPI `fonttools`, pinned below, is installed into a temporary
@@ -108,7 +110,7 @@ margin="$(sed -n 2p <<<"$code_points")"
 egui_base="U+0020-007E,U+00A0-00FF,U+0391-03A9,U+03B1-03C9,U+2013-2014,U+2018-201E,U+2020-2022,U+2026,U+2030,U+2032-2033,U+2039-203A,U+20AC,U+2202,U+2206,U+2211,U+2212,U+221A,U+221E,U+2248,U+2260,U+2264,U+2265"
 
 subset() { # subset SOURCE OUTPUT UNICODES
-    "$venv/bin/pyftsubset" "$1" --unicodes="$3" --layout-features='*' \
+    "$venv/bin/pyftsubset" "$1" --unicodes="$3" --layout-features='*' --no-hinting \
         --drop-tables+=FFTM,DSIG --output-file="$2"
     echo "$2: $(stat -c %s "$2") bytes (from $(stat -c %s "$1"))"
 }

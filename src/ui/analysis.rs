@@ -286,9 +286,8 @@ pub fn curves(
                 (
                     format!("γ_N,rot = {gamma}, {}", s.disturbance.kind.as_str()),
                     // Brighter for a faster inner rate (0, 1e2, 1e3, 1e4 in the shipped file).
-                    theme::disturbance_color(s.disturbance.kind).gamma_multiply(
-                        (0.4 + 0.15 * (gamma.max(1.0).log10())).min(1.0) as f32,
-                    ),
+                    theme::disturbance_color(s.disturbance.kind)
+                        .gamma_multiply((0.4 + 0.15 * (gamma.max(1.0).log10())).min(1.0) as f32),
                     [s.inner_loop.dead_zone, m.steady_state_error_rot],
                 )
             }
@@ -472,7 +471,9 @@ mod tests {
     #[test]
     fn every_experiment_runs_and_plots() {
         for e in Experiment::ALL {
-            let spec = e.spec(true).unwrap_or_else(|err| panic!("{}: {err}", e.label()));
+            let spec = e
+                .spec(true)
+                .unwrap_or_else(|err| panic!("{}: {err}", e.label()));
             let mut sweep = IncrementalSweep::new(&spec).expect("points");
             let t0 = std::time::Instant::now();
             while sweep.results().is_empty() && *sweep.state() == SweepState::Running {

@@ -109,3 +109,25 @@ impl Write for Output {
         }
     }
 }
+
+/// `rows` (the header first) as text columns left-aligned to their widest cell (in characters),
+/// two spaces apart, one line per row, no trailing spaces: the CLI's tables on a terminal.
+pub fn aligned_columns(rows: &[Vec<String>]) -> String {
+    let n_columns = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..n_columns)
+        .map(|c| {
+            let width = |r: &Vec<String>| r.get(c).map_or(0, |cell| cell.chars().count());
+            rows.iter().map(width).max().unwrap_or(0)
+        })
+        .collect();
+    rows.iter()
+        .map(|r| {
+            let cells: Vec<String> = r
+                .iter()
+                .zip(&widths)
+                .map(|(cell, w)| format!("{cell:<w$}"))
+                .collect();
+            cells.join("  ").trim_end().to_owned() + "\n"
+        })
+        .collect()
+}

@@ -1,6 +1,7 @@
 //! The end-of-sweep statistics table (`summary_stats.csv`'s headline rows) for a sweep with Monte
 //! Carlo axes, where a row per point would be hundreds of lines.
 
+use super::output::aligned_columns;
 use super::sweep::short_number;
 use crate::sim::sweep::stats::MetricStats;
 
@@ -36,20 +37,5 @@ pub fn stats_table(stats: &[MetricStats]) -> String {
             short_number(s.quantiles[4]),
         ]);
     }
-    let widths: Vec<usize> = (0..header.len())
-        .map(|c| {
-            let width = |r: &Vec<String>| r.get(c).map_or(0, |cell| cell.chars().count());
-            rows.iter().map(width).max().unwrap_or(0)
-        })
-        .collect();
-    rows.iter()
-        .map(|r| {
-            let cells: Vec<String> = r
-                .iter()
-                .zip(&widths)
-                .map(|(cell, w)| format!("{cell:<w$}"))
-                .collect();
-            cells.join("  ").trim_end().to_owned() + "\n"
-        })
-        .collect()
+    aligned_columns(&rows)
 }

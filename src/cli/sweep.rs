@@ -1,7 +1,7 @@
 //! `rkhs-mrac sweep`: every point of a sweep on a thread pool, the output directory, the progress
 //! on stderr and the end-of-sweep table on stdout (SPEC §15; docs/sweeps.md).
 
-use super::output::{Output, note};
+use super::output::{Output, aligned_columns, note};
 use super::progress::{Progress, timing};
 use super::stats_table::stats_table;
 use super::{Failure, ShardArg, SweepArgs};
@@ -186,22 +186,7 @@ pub fn summary_table(points: &[SweepPoint], results: &[RunResult]) -> String {
             opt(timing(r).1),
         ]);
     }
-    let widths: Vec<usize> = (0..header.len())
-        .map(|c| {
-            let width = |r: &Vec<String>| r.get(c).map_or(0, |cell| cell.chars().count());
-            rows.iter().map(width).max().unwrap_or(0)
-        })
-        .collect();
-    rows.iter()
-        .map(|r| {
-            let cells: Vec<String> = r
-                .iter()
-                .zip(&widths)
-                .map(|(cell, w)| format!("{cell:<w$}"))
-                .collect();
-            cells.join("  ").trim_end().to_owned() + "\n"
-        })
-        .collect()
+    aligned_columns(&rows)
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 //! it does not. Numbers that may restart the runs are committed when a drag ends or typed text is
 //! confirmed (Enter or focus loss), never on every frame of a drag.
 
-use super::labels;
+use super::{field, labels};
 use crate::egui;
 use crate::sim::rkhs::kernel::Kernel;
 use crate::sim::scenario::{ActuatorsConfig, GrowthConfig, InnerRkhsConfig, RkhsConfig, Scenario};
@@ -40,17 +40,17 @@ pub fn committed_value(
 ) -> Option<f64> {
     let id = egui::Id::unique(("committed_value", salt));
     let mut value = ui.data(|d| d.get_temp::<f64>(id)).unwrap_or(current);
-    let response = ui
-        .push_id(salt, |ui| {
-            ui.add(
-                egui::DragValue::new(&mut value)
-                    .range(range)
-                    .speed(speed)
-                    .max_decimals(decimals)
-                    .update_while_editing(false),
-            )
-        })
-        .inner;
+    // A layout-independent id (`field::stable`; egui's `push_id` still mixes in the parent's
+    // counter), so the focus stays in this field when the panel above it re-lays out.
+    let response = field::stable(ui, salt, |ui| {
+        ui.add(
+            egui::DragValue::new(&mut value)
+                .range(range)
+                .speed(speed)
+                .max_decimals(decimals)
+                .update_while_editing(false),
+        )
+    });
     if response.dragged() {
         ui.data_mut(|d| d.insert_temp(id, value));
         return None;

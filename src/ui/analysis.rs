@@ -230,13 +230,8 @@ pub fn curves(
                         s.disturbance.kind.as_str(),
                         s.outer_loop.dead_zone
                     ),
-                    theme::disturbance_color(s.disturbance.kind).gamma_multiply(
-                        if s.outer_loop.dead_zone >= 0.1 {
-                            1.0
-                        } else {
-                            0.6
-                        },
-                    ),
+                    theme::disturbance_color(s.disturbance.kind)
+                        .gamma_multiply(dead_zone_shade(s.outer_loop.dead_zone)),
                     [d.fill_distance, m.steady_state_error],
                 )
             }
@@ -272,13 +267,8 @@ pub fn curves(
                     labels::controller_label(s.controller.kind),
                     s.outer_loop.dead_zone
                 ),
-                theme::controller_color(s.controller.kind).gamma_multiply(
-                    if s.outer_loop.dead_zone >= 0.1 {
-                        1.0
-                    } else {
-                        0.6
-                    },
-                ),
+                theme::controller_color(s.controller.kind)
+                    .gamma_multiply(dead_zone_shade(s.outer_loop.dead_zone)),
                 [s.rkhs.growth.power_threshold, m.steady_state_error],
             ),
             Experiment::InnerRkhs => {
@@ -301,6 +291,11 @@ pub fn curves(
         pts.sort_by(|a, b| a[0].total_cmp(&b[0]));
     }
     out
+}
+
+/// How bright a curve of dead-zone width `d` is drawn: the thesis's d = 0.2 full, a narrow one dimmer.
+fn dead_zone_shade(d: f64) -> f32 {
+    if d >= 0.1 { 1.0 } else { 0.6 }
 }
 
 fn axis_labels(experiment: Experiment) -> (&'static str, &'static str) {

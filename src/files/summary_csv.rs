@@ -9,12 +9,21 @@
 //! Bounds: the text is at most [`limits::DOCUMENT_BYTES`] (the import reads no more), and the
 //! table at most [`limits::SUMMARY_CELLS`] cells (rows × columns), counted before each row is
 //! kept; every row must have the header's number of cells.
+//!
+//! Lines starting with `#` before the header are comments, kept in [`SummaryTable::comments`]
+//! (`summary.csv` has none; the Analysis tab's shipped results, `assets/analysis/`, name their
+//! provenance in one — pandas reads them with `comment="#"`). At most [`MAX_COMMENT_LINES`].
 
 use crate::sim::limits;
+
+/// Most comment lines before the header (more is not a summary table).
+pub const MAX_COMMENT_LINES: usize = 100;
 
 /// A parsed `summary.csv`: the header and the rows, cells unquoted.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SummaryTable {
+    /// The comment lines before the header, without their `#` and the space after it.
+    pub comments: Vec<String>,
     /// Column names.
     pub header: Vec<String>,
     /// Rows, each with `header.len()` cells.
@@ -31,6 +40,7 @@ impl SummaryTable {
             rest: text,
             line: 1,
         };
+        let comments = records.comments()?;
         let header = records
             .next_record()?
             .ok_or_else(|| "summary.csv is empty: no header line".to_owned())?;
@@ -57,7 +67,11 @@ impl SummaryTable {
                 .map_err(|e| e.to_string())?;
             rows.push(row);
         }
-        Ok(Self { header, rows })
+        Ok(Self {
+            comments,
+            header,
+            rows,
+        })
     }
 
     /// The index of the column named `name`.
@@ -94,6 +108,25 @@ struct Records<'a> {
 }
 
 impl Records<'_> {
+    /// The `#` lines at the start, each without its `#` and one following space.
+    fn comments(&mut self) -> Result<Vec<String>, String> {
+        let mut out = Vec::new();
+        while let Some(rest) = self.rest.strip_prefix('#') {
+            if out.len() == MAX_COMMENT_LINES {
+                return Err(format!(
+                    "line {}: more than {MAX_COMMENT_LINES} comment lines before the header",
+                    self.line
+                ));
+            }
+            let (line, next) = rest.split_once('\n').unwrap_or((rest, ""));
+            let line = line.strip_suffix('\r').unwrap_or(line);
+            out.push(line.strip_prefix(' ').unwrap_or(line).to_owned());
+            self.rest = next;
+            self.line += 1;
+        }
+        Ok(out)
+    }
+
     fn next_numbered(&mut self) -> Result<Option<(usize, Vec<String>)>, String> {
         let line = self.line;
         Ok(self.next_record()?.map(|r| (line, r)))
@@ -159,6 +192,23 @@ mod tests {
         assert_eq!(t.numeric_columns(), [0, 2]);
         assert_eq!(t.xy(0, 2), [(0, [0.0, 1.5])]);
         assert_eq!(t.column("x"), Some(2));
+        assert!(t.comments.is_empty());
+    }
+
+    #[test]
+    fn comment_lines_before_the_header_are_kept() {
+        let t = SummaryTable::parse("# made by x; horizon_s=40\r\n#\nindex,x\n0,#1\n").unwrap();
+        assert_eq!(t.comments, ["made by x; horizon_s=40", ""]);
+        assert_eq!(t.header, ["index", "x"]);
+        assert_eq!(t.rows, [["0", "#1"]]);
+        let many = "#\n".repeat(MAX_COMMENT_LINES + 1) + "a\n";
+        let e = SummaryTable::parse(&many).unwrap_err();
+        assert!(
+            e.starts_with("line 101: more than 100 comment lines"),
+            "{e}"
+        );
+        let e = SummaryTable::parse("# only a comment\n").unwrap_err();
+        assert!(e.contains("empty"), "{e}");
     }
 
     #[test]

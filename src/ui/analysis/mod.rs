@@ -266,14 +266,15 @@ fn sweep_controls_ui(ui: &mut egui::Ui, state: &mut AnalysisState) {
     if let Some(run) = state
         .run
         .as_ref()
-        .filter(|r| r.experiment != state.experiment)
+        .filter(|r| r.experiment != state.experiment && *r.sweep.state() == SweepState::Running)
     {
-        if *run.sweep.state() == SweepState::Running {
-            ui.label(
-                egui::RichText::new(format!("A sweep of “{}” runs on.", run.experiment.label()))
-                    .small(),
-            );
-        }
+        ui.label(
+            egui::RichText::new(format!(
+                "The live sweep of {} runs on in the background.",
+                run.experiment.label()
+            ))
+            .small(),
+        );
     }
     let file = state.experiment.sweep_file();
     ui.label(

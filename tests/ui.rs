@@ -250,6 +250,32 @@ fn edited_settings_survive_a_restart() {
     assert_eq!(h2.state().cameras(), h.state().cameras());
 }
 
+/// The tab opens with the shipped results plotted (assets/analysis/); a live run replaces them
+/// and "Show shipped results" goes back.
+#[test]
+fn analysis_panel_opens_with_the_shipped_results() {
+    let mut h = app();
+    pause(&mut h);
+    h.get_by_label("Analysis (sweeps)").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Shipped results: computed by rkhs-mrac sweep, 40 s horizon");
+    let shipped = h.state().analysis().curves();
+    assert_eq!(
+        shipped.iter().map(|(_, _, p)| p.len()).sum::<usize>(),
+        35,
+        "the cube-size sweep's 35 finite points (of 36)"
+    );
+    h.get_by_label("Run sweep").click();
+    h.run_steps(2);
+    assert!(h.state().analysis().show_live);
+    h.get_by_label("Cancel sweep").click();
+    h.run_steps(1);
+    h.get_by_label("Show shipped results").click();
+    h.run_steps(2);
+    assert_eq!(h.state().analysis().curves(), shipped);
+    h.get_by_label("Show live results");
+}
+
 #[test]
 fn analysis_panel_runs_advances_and_cancels_a_sweep() {
     let mut h = app();

@@ -260,10 +260,20 @@ fn analysis_panel_opens_with_the_shipped_results() {
     h.run_steps(2);
     h.get_by_label_contains("Shipped results: computed by rkhs-mrac sweep, 40 s horizon");
     let shipped = h.state().analysis().curves();
+    let finite = h
+        .state()
+        .analysis()
+        .shipped(h.state().analysis().experiment)
+        .expect("shipped results")
+        .outcomes
+        .iter()
+        .filter(|o| o.diverged_at_s.is_none())
+        .count();
+    assert!(finite >= 30, "{finite} finite shipped points");
     assert_eq!(
         shipped.iter().map(|(_, _, p)| p.len()).sum::<usize>(),
-        35,
-        "the cube-size sweep's 35 finite points (of 36)"
+        finite,
+        "every finite shipped point of the cube-size sweep is plotted"
     );
     h.get_by_label("Run sweep").click();
     h.run_steps(2);

@@ -250,6 +250,42 @@ fn edited_settings_survive_a_restart() {
     assert_eq!(h2.state().cameras(), h.state().cameras());
 }
 
+/// The tab opens with the shipped results plotted (assets/analysis/); a live run replaces them
+/// and "Show shipped results" goes back.
+#[test]
+fn analysis_panel_opens_with_the_shipped_results() {
+    let mut h = app();
+    pause(&mut h);
+    h.get_by_label("Analysis (sweeps)").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Shipped results: computed by rkhs-mrac sweep, 40 s horizon");
+    let shipped = h.state().analysis().curves();
+    let finite = h
+        .state()
+        .analysis()
+        .shipped(h.state().analysis().experiment)
+        .expect("shipped results")
+        .outcomes
+        .iter()
+        .filter(|o| o.diverged_at_s.is_none())
+        .count();
+    assert!(finite >= 30, "{finite} finite shipped points");
+    assert_eq!(
+        shipped.iter().map(|(_, _, p)| p.len()).sum::<usize>(),
+        finite,
+        "every finite shipped point of the cube-size sweep is plotted"
+    );
+    h.get_by_label("Run sweep").click();
+    h.run_steps(2);
+    assert!(h.state().analysis().show_live);
+    h.get_by_label("Cancel sweep").click();
+    h.run_steps(1);
+    h.get_by_label("Show shipped results").click();
+    h.run_steps(2);
+    assert_eq!(h.state().analysis().curves(), shipped);
+    h.get_by_label("Show live results");
+}
+
 #[test]
 fn analysis_panel_runs_advances_and_cancels_a_sweep() {
     let mut h = app();

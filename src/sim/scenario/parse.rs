@@ -26,6 +26,11 @@ pub fn from_text<T: DeserializeOwned>(text: &str) -> Result<T, ScenarioError> {
             ),
         ));
     }
+    deserialize_text(text)
+}
+
+/// The one deserializer of the format: serde over `text`, the field path tracked.
+fn deserialize_text<T: DeserializeOwned>(text: &str) -> Result<T, ScenarioError> {
     let mut de = serde_json::Deserializer::from_str(text);
     let parsed = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = path_text(e.path());
@@ -37,9 +42,16 @@ pub fn from_text<T: DeserializeOwned>(text: &str) -> Result<T, ScenarioError> {
 
 /// Reads a document built in memory (a sweep point, a merged share link); an error carries the
 /// field path and no text position (there is no text the user could look at).
+///
+/// The value is written out and read back through the text reader rather than deserialized from
+/// the [`Value`] directly: every `Deserialize` of the format is then compiled for one deserializer
+/// only (a second backend doubled that code — about 10 % of the web bundle's wasm). Nothing is
+/// lost on the way: numbers are written shortest round-trip and read back exactly
+/// (`float_roundtrip`), integers stay integers.
 pub fn from_value<T: DeserializeOwned>(value: Value) -> Result<T, ScenarioError> {
-    serde_path_to_error::deserialize(value)
-        .map_err(|e| error(path_text(e.path()), e.inner()).without_position())
+    let text = serde_json::to_string(&value)
+        .map_err(|e| ScenarioError::new(".", format!("cannot write the document: {e}")))?;
+    deserialize_text(&text).map_err(ScenarioError::without_position)
 }
 
 /// Every block of the format is a JSON object: `doc` may not give an array where `template` (the

@@ -1,6 +1,7 @@
 //! Gram matrix `K[i][j] = 𝔎(ξ_i, ξ_j)` and its inverse (SPEC §7.4, with any kernel of §19).
 
 use super::kernel::Kernel;
+use super::staged::GramBuild;
 use nalgebra::{DMatrix, Vector3};
 use std::fmt;
 
@@ -97,45 +98,14 @@ impl Gram {
     /// Builds `K` (7.7) and `K⁻¹`; refuses coincident centres and singular or ill-conditioned `K`.
     ///
     /// The condition check uses the Cholesky factor's diagonal as a cheap lower bound on `cond₂`
-    /// (`(max L_ii / min L_ii)² ≤ cond₂(K)`) so it never costs an eigen-decomposition.
+    /// (`(max L_ii / min L_ii)² ≤ cond₂(K)`) so it never costs an eigen-decomposition. This is
+    /// [`GramBuild`] run to the end: the same recipe as a build spread over frames.
     pub fn new(
         centers: &[Vector3<f64>],
         length_scale: f64,
         kernel: Kernel,
     ) -> Result<Self, GramError> {
-        let n = centers.len();
-        if n == 0 {
-            return Err(GramError::Empty);
-        }
-        if let Some((i, j, distance)) =
-            closest_pair_below(centers, COINCIDENT_FRACTION * length_scale)
-        {
-            return Err(GramError::Coincident { i, j, distance });
-        }
-        let matrix = DMatrix::from_fn(n, n, |i, j| {
-            kernel.between(&centers[i], &centers[j], length_scale)
-        });
-        let chol = matrix
-            .clone()
-            .cholesky()
-            .ok_or(GramError::NotPositiveDefinite)?;
-        let l_diag = chol.l_dirty().diagonal();
-        let (lo, hi) = l_diag
-            .iter()
-            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &d| {
-                (lo.min(d), hi.max(d))
-            });
-        let bound = (hi / lo).powi(2);
-        if !bound.is_finite() || bound > MAX_CONDITION_NUMBER {
-            return Err(GramError::IllConditioned {
-                condition_number: bound,
-            });
-        }
-        let inverse = chol.inverse();
-        if inverse.iter().any(|x| !x.is_finite()) {
-            return Err(GramError::NotPositiveDefinite);
-        }
-        Ok(Self { matrix, inverse })
+        GramBuild::new(centers, length_scale, kernel)?.run()
     }
 
     /// Number of centres `N`.

@@ -21,6 +21,7 @@ pub mod grid;
 pub mod kernel;
 pub mod layout;
 pub mod moved;
+pub mod staged;
 
 use gram::{Gram, GramError};
 use grid::CenterGrid;
@@ -62,15 +63,27 @@ impl RkhsTerm {
         kernel: Kernel,
     ) -> Result<Self, GramError> {
         let gram = Gram::new(&centers, length_scale, kernel)?;
+        Ok(Self::from_gram(centers, length_scale, kernel, gram))
+    }
+
+    /// The term of `centers` with a Gram matrix already built for them (a
+    /// [`staged::GramBuild`] run to the end): the same term as [`RkhsTerm::new`].
+    pub fn from_gram(
+        centers: Vec<Vector3<f64>>,
+        length_scale: f64,
+        kernel: Kernel,
+        gram: Gram,
+    ) -> Self {
+        debug_assert_eq!(gram.len(), centers.len());
         let grid = Self::grid_for(&centers, length_scale, kernel);
-        Ok(Self {
+        Self {
             centers,
             length_scale,
             kernel,
             gram,
             grid,
             moves: 0,
-        })
+        }
     }
 
     fn grid_for(centers: &[Vector3<f64>], length_scale: f64, kernel: Kernel) -> Option<CenterGrid> {

@@ -40,4 +40,6 @@ pub mod trajectory;
 pub use metrics::{Metrics, StaticDiagnostics};
 pub use result::{RunResult, run, run_while};
 pub use scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
-pub use simulation::{Applied, ChangeError, DeadZones, Prepared, Simulation, Status};
+pub use simulation::{
+    Applied, ChangeError, DeadZones, Prepared, PreparedBuild, Simulation, Status,
+};

@@ -24,7 +24,7 @@ use super::inner_loop::InnerLoop;
 use super::integrator::ZeroBlocks;
 use super::outer_loop::OuterLoop;
 use super::plant::Plant;
-use super::rkhs::gram::GramError;
+use super::rkhs::gram::{Gram, GramError};
 use super::rkhs::layout::cube_centers;
 use super::rkhs::{ActiveCenter, RkhsTerm};
 use super::scenario::{ControllerKind, Scenario, ScenarioError};
@@ -73,6 +73,17 @@ pub struct ClosedLoop {
 impl ClosedLoop {
     /// Builds the model of a validated scenario: Lyapunov matrices, centre layouts, Gram inverses.
     pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        Self::with_grams(scenario, None, None)
+    }
+
+    /// [`ClosedLoop::new`] with the Gram matrices of the outer and inner kernel terms already
+    /// built for the scenario's centres (by a [`crate::rkhs::staged::GramBuild`] run elsewhere or
+    /// over several frames); a `None` is built here. The same model as `new` for the same `K⁻¹`.
+    pub fn with_grams(
+        scenario: &Scenario,
+        outer_gram: Option<Gram>,
+        inner_gram: Option<Gram>,
+    ) -> Result<Self, ScenarioError> {
         let plant = Plant::from_config(&scenario.plant);
         let trajectory = Trajectory::from_config(&scenario.trajectory);
         let outer = OuterLoop::from_config(&scenario.outer_loop, &scenario.plant)?;
@@ -82,8 +93,11 @@ impl ClosedLoop {
         let rkhs = if controller.is_rkhs() {
             let centers = super::rkhs::layout::centers(scenario);
             let r = &scenario.rkhs;
-            let mut term = RkhsTerm::new(centers, r.length_scale, r.kernel)
-                .map_err(|e| ScenarioError::new(scenario.layout_path(), e.to_string()))?;
+            let mut term = match outer_gram {
+                Some(gram) => Ok(RkhsTerm::from_gram(centers, r.length_scale, r.kernel, gram)),
+                None => RkhsTerm::new(centers, r.length_scale, r.kernel),
+            }
+            .map_err(|e| ScenarioError::new(scenario.layout_path(), e.to_string()))?;
             if let Some(rule) = &growth {
                 term.reserve(rule.max_centers.saturating_sub(term.len()));
             }
@@ -93,8 +107,17 @@ impl ClosedLoop {
         };
         let ir = &scenario.inner_loop.rkhs;
         let inner_rkhs = if ir.enabled {
-            let term = RkhsTerm::new(cube_centers(&ir.cube.lattice()), ir.length_scale, ir.kernel)
-                .map_err(|e| ScenarioError::new("inner_loop.rkhs.cube", e.to_string()))?;
+            let centers = cube_centers(&ir.cube.lattice());
+            let term = match inner_gram {
+                Some(gram) => Ok(RkhsTerm::from_gram(
+                    centers,
+                    ir.length_scale,
+                    ir.kernel,
+                    gram,
+                )),
+                None => RkhsTerm::new(centers, ir.length_scale, ir.kernel),
+            }
+            .map_err(|e| ScenarioError::new("inner_loop.rkhs.cube", e.to_string()))?;
             Some(term)
         } else {
             None

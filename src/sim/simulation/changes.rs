@@ -40,6 +40,11 @@ impl Prepared {
         Ok(Self { scenario, model })
     }
 
+    /// A validated scenario and the model built from it (by [`super::build::PreparedBuild`]).
+    pub(super) fn from_parts(scenario: Scenario, model: ClosedLoop) -> Self {
+        Self { scenario, model }
+    }
+
     /// The validated scenario.
     pub fn scenario(&self) -> &Scenario {
         &self.scenario

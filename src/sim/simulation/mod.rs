@@ -2,6 +2,7 @@
 //! metrics, advanced one fixed RK4 step at a time (SPEC §11).
 //!
 //! * [`read_model`] — everything a view needs, so no caller indexes the state or the model;
+//! * [`build`] — a model built in bounded slices of work (large Gram matrices off the frame);
 //! * [`changes`] — live changes (scenario edits, centre moves) and restarts;
 //! * [`status`] — where a run stands;
 //! * `growth` — online centre growth between steps (SPEC §22).
@@ -10,11 +11,13 @@
 //! and the rules of interaction (how close a dragged centre may come to another, what a drag does
 //! to the comparison) belong to the caller.
 
+pub mod build;
 pub mod changes;
 mod growth;
 pub mod read_model;
 pub mod status;
 
+pub use build::PreparedBuild;
 pub use changes::{Prepared, too_close};
 pub use read_model::DeadZones;
 pub use status::{Applied, ChangeError, Status};

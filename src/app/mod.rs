@@ -8,6 +8,7 @@
 //! persist as JSON in eframe storage (`persistence`: a file natively, `localStorage` in the
 //! browser); simulations are rebuilt, never persisted.
 
+pub mod building;
 mod frame_stats;
 pub mod persistence;
 pub mod shortcuts;
@@ -18,6 +19,7 @@ pub use frame_stats::FrameStats;
 use crate::egui;
 use crate::sim::StaticDiagnostics;
 use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
+use crate::ui::build_progress::build_progress_ui;
 use crate::ui::controls::{ControlsContext, controls_ui};
 use crate::ui::file_menu::{FileMenu, clear_startup_link, startup_link};
 use crate::ui::notice::notice_ui;
@@ -74,6 +76,8 @@ pub struct RkhsMracApp {
     /// Natively, the diagnostics being computed on a worker thread, for that generation.
     #[cfg(not(target_arch = "wasm32"))]
     diagnostics_worker: Option<(u64, std::sync::mpsc::Receiver<StaticDiagnostics>)>,
+    /// Drives the runs being built (a worker natively, slices per frame in the browser).
+    builder: building::BuildDriver,
     file_menu: FileMenu,
     tab: Tab,
     analysis: AnalysisState,
@@ -145,6 +149,7 @@ impl RkhsMracApp {
             diagnostics: None,
             #[cfg(not(target_arch = "wasm32"))]
             diagnostics_worker: None,
+            builder: building::BuildDriver::default(),
             file_menu: FileMenu::default(),
             tab: persisted.tab,
             analysis: AnalysisState::default(),
@@ -317,6 +322,7 @@ impl RkhsMracApp {
             .default_size(300.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
+                    build_progress_ui(ui, self.workbench.build_progress());
                     dismiss = notice_ui(ui, self.workbench.notice());
                     let cx = ControlsContext {
                         diagnostics: self.current_diagnostics(),
@@ -424,6 +430,7 @@ impl eframe::App for RkhsMracApp {
             self.cameras = ViewCameras::default();
         }
         self.shortcuts_open ^= keys.toggle_overlay;
+        self.builder.drive(&mut self.workbench, ui.ctx());
         self.advance(ui, frame);
         self.refresh_diagnostics(ui.ctx());
         let mut commands = keys.commands;

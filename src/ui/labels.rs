@@ -4,7 +4,7 @@
 
 use crate::sim::rkhs::kernel::Kernel;
 use crate::sim::scenario::{ControllerKind, DisturbanceKind};
-use crate::workbench::{Preset, RunSpec};
+use crate::workbench::{BuildKind, BuildProgress, Preset, RunSpec};
 
 /// Human-readable controller name.
 pub fn controller_label(kind: ControllerKind) -> &'static str {
@@ -133,3 +133,31 @@ pub const GROWTH_HINT: &str = "Between steps, add a centre at the current veloci
 pub fn diverged_mark(run: &str, t_s: f64) -> String {
     format!("{run} diverged at t = {t_s:.3} s")
 }
+
+/// What a pending build is for, in its progress indicator.
+pub fn build_label(kind: BuildKind) -> &'static str {
+    match kind {
+        BuildKind::Restart => "Restarting the runs",
+        BuildKind::Preset => "Building the preset's runs",
+        BuildKind::Scenario => "Building the loaded scenario's runs",
+        BuildKind::Link => "Building the shared link's runs",
+        BuildKind::Change => "Rebuilding the runs' models",
+        BuildKind::AddRun => "Building the added run",
+        BuildKind::Loop => "Restarting the loop",
+    }
+}
+
+/// The progress indicator's text: what is built, for how many centres, how far.
+pub fn build_progress_text(p: &BuildProgress) -> String {
+    format!(
+        "{} (Gram inverse, N = {}): {:.0} %",
+        build_label(p.kind),
+        p.centers,
+        p.fraction * 100.0
+    )
+}
+
+/// The progress indicator's tooltip.
+pub const BUILD_HINT: &str = "K and its inverse are built off the frame (SPEC 7.4); the runs on \
+    screen keep flying until the new ones are ready, then replace them. A newer command \
+    supersedes this one.";

@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod analysis_import;
+pub mod build_progress;
 pub mod controls;
 pub mod extensions_panel;
 pub mod field;

@@ -209,3 +209,6 @@ pub fn apply(ctx: &egui::Context) {
     ctx.set_theme(egui::Theme::Dark);
     ctx.set_fonts(font_definitions());
 }
+
+/// The fill of the progress bar of runs being built.
+pub const BUILD_PROGRESS: Color32 = Color32::from_rgb(60, 150, 240);

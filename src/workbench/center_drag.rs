@@ -18,6 +18,11 @@ impl Workbench {
     /// unchanged and its learned weights kept, and the edited scenario takes its centres (so
     /// `rkhs_custom` can be flown again later). Another `rkhs_custom` run, now a duplicate, leaves.
     pub(super) fn move_center(&mut self, index: usize, position: [f64; 3]) {
+        if self.is_building() {
+            let why = "runs are being built; move the centre again when they are ready";
+            self.notice = Some(Notice::warning(format!("move refused: {why}")));
+            return;
+        }
         let focus = self.settings.focus.clone();
         let Some(i) = self.runs.iter().position(|r| r.has_id(&focus)) else {
             return;

@@ -12,12 +12,16 @@
 //! * [`settings`] — what the user chose (persisted);
 //! * [`presets`] — the starting points, [`future_work`] those of SPEC §19–§22;
 //! * [`center_drag`] — the policy of a centre moved by hand;
-//! * [`notice`] — the message about the last change.
+//! * [`notice`] — the message about the last change;
+//! * [`pending`] — runs being built off the frame (large Gram matrices), with their progress.
 
 pub mod center_drag;
 pub mod command;
 pub mod future_work;
 pub mod notice;
+pub mod pending;
+#[cfg(test)]
+mod pending_tests;
 pub mod presets;
 pub mod run;
 pub mod settings;
@@ -27,13 +31,15 @@ mod tests;
 pub use center_drag::MOVE_MIN_SEPARATION_FRACTION;
 pub use command::{Command, RunControl, ScenarioEdit};
 pub use notice::{Level, Notice};
+pub use pending::{BuildDone, BuildJob, BuildKind, BuildProgress, SYNC_MAX_WORK};
 pub use presets::{LEARNING_DEAD_ZONE, Preset, Setup};
 pub use run::{Run, RunId, RunSpec};
 pub use settings::{DEFAULT_SPEED, SPEED_RANGE, Settings};
 
 use crate::sim::history::DEFAULT_CAPACITY;
 use crate::sim::scenario::{Scenario, ScenarioError};
-use crate::sim::{Applied, Prepared, Simulation, Status};
+use crate::sim::{Simulation, Status};
+use pending::{PendingBuild, Plan};
 
 /// Fixed steps one run may take per frame: bounds the frame time whatever the speed setting.
 pub const MAX_STEPS_PER_FRAME: u64 = 4000;
@@ -46,6 +52,8 @@ pub struct Workbench {
     notice: Option<Notice>,
     /// Fractional steps carried between frames so the average speed is exact.
     step_debt: f64,
+    /// Runs being built to replace or change these ([`pending`]).
+    pending: Option<PendingBuild>,
 }
 
 impl Workbench {
@@ -57,12 +65,13 @@ impl Workbench {
             runs: Vec::new(),
             notice: None,
             step_debt: 0.0,
+            pending: None,
         };
         wb.settings.normalise();
-        if let Err(e) = wb.rebuild_runs() {
+        if let Err(e) = wb.build_now() {
             wb.settings = Settings::default();
             // The defaults are valid by construction (tested), so this cannot fail twice.
-            let _ = wb.rebuild_runs();
+            let _ = wb.build_now();
             wb.warn(format!(
                 "the saved scenario was not usable ({e}); defaults restored"
             ));
@@ -148,13 +157,22 @@ impl Workbench {
             RunControl::SetCompared(spec, true) => self.add_compared(spec),
             RunControl::SetCompared(spec, false) => self.remove_compared(&spec.id()),
             RunControl::ApplyPreset(preset) => {
+                let before = self.snapshot();
                 self.settings
                     .adopt(preset.setup_from(&self.settings.scenario));
-                self.restart_all("preset applied; runs restarted");
+                let done = Some("preset applied; runs restarted".to_owned());
+                let specs = self.settings.compare.clone();
+                if let Err(e) =
+                    self.start_build(BuildKind::Preset, Plan::Replace(done), "", specs, before)
+                {
+                    self.warn(e);
+                }
             }
-            RunControl::LoadScenario(scenario) => self.load_scenario(*scenario, "scenario loaded"),
+            RunControl::LoadScenario(scenario) => {
+                self.load_scenario(*scenario, BuildKind::Scenario, "scenario loaded");
+            }
             RunControl::LoadLink(fragment) => match crate::share::decode_fragment(&fragment) {
-                Ok(scenario) => self.load_scenario(scenario, "shared link loaded"),
+                Ok(scenario) => self.load_scenario(scenario, BuildKind::Link, "shared link loaded"),
                 Err(e) => self.warn(format!("the shared link was not used: {e}")),
             },
             RunControl::MoveCenter { index, position } => self.move_center(index, position),
@@ -165,41 +183,43 @@ impl Workbench {
         self.notice = Some(Notice::warning(text));
     }
 
-    /// A run of `spec` recording the history the plots draw.
-    fn fly(&self, spec: RunSpec) -> Result<Run, String> {
-        self.scenario_for(&spec)
-            .and_then(Simulation::new)
-            .map(|sim| Run {
-                sim: sim.with_history(DEFAULT_CAPACITY),
-                spec: spec.clone(),
-            })
-            .map_err(|e| format!("{}: {e}", spec.id()))
+    /// The settings of the runs on screen, for a build to restore if it is refused.
+    fn snapshot(&self) -> Option<(Scenario, Vec<RunSpec>, RunId)> {
+        let s = &self.settings;
+        Some((s.scenario.clone(), s.compare.clone(), s.focus.clone()))
     }
 
-    /// Restarts every run from the settings; on failure the runs stay as they were.
-    fn rebuild_runs(&mut self) -> Result<(), String> {
+    /// Builds every run of the settings in this frame (the start-up, before any frame is shown:
+    /// its refusal falls back to the defaults, see [`Workbench::new`]).
+    fn build_now(&mut self) -> Result<(), String> {
         let runs = self
             .settings
             .compare
             .iter()
-            .map(|spec| self.fly(spec.clone()))
+            .map(|spec| {
+                self.scenario_for(spec)
+                    .and_then(Simulation::new)
+                    .map(|sim| Run {
+                        sim: sim.with_history(DEFAULT_CAPACITY),
+                        spec: spec.clone(),
+                    })
+                    .map_err(|e| format!("{}: {e}", spec.id()))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         self.runs = runs;
         self.step_debt = 0.0;
         Ok(())
     }
 
-    /// Restarts every run, with `done` as the notice, or the reason it failed as a warning.
-    fn restart_all(&mut self, done: &str) {
-        match self.rebuild_runs() {
-            Ok(()) => self.notice = Some(Notice::info(done)),
-            Err(e) => self.warn(e),
-        }
+    /// Restarts every run from the settings (a [`pending`] build); on refusal the runs stay.
+    fn rebuild_runs(&mut self, kind: BuildKind) -> Result<(), String> {
+        let specs = self.settings.compare.clone();
+        self.start_build(kind, Plan::Replace(None), "", specs, None)
     }
 
     fn reset(&mut self) {
         self.notice = None;
-        if let Err(e) = self.rebuild_runs() {
+        if let Err(e) = self.rebuild_runs(BuildKind::Restart) {
             self.warn(e);
         }
     }
@@ -213,13 +233,15 @@ impl Workbench {
 
     /// Replaces the edited scenario and restarts every run; a scenario a run refuses changes
     /// nothing. `what` names the source in the notice ("scenario loaded", "shared link loaded").
-    fn load_scenario(&mut self, scenario: Scenario, what: &str) {
+    fn load_scenario(&mut self, scenario: Scenario, kind: BuildKind, what: &str) {
+        let before = self.snapshot();
         let old = std::mem::replace(&mut self.settings.scenario, scenario);
-        if let Err(e) = self.rebuild_runs() {
+        let done = Some(format!("{what}; runs restarted"));
+        let specs = self.settings.compare.clone();
+        let refused = "scenario refused: ";
+        if let Err(e) = self.start_build(kind, Plan::Replace(done), refused, specs, before) {
             self.settings.scenario = old;
-            self.warn(format!("scenario refused: {e}"));
-        } else {
-            self.notice = Some(Notice::info(format!("{what}; runs restarted")));
+            self.warn(format!("{refused}{e}"));
         }
     }
 
@@ -232,29 +254,17 @@ impl Workbench {
     }
 
     /// Applies a new edited scenario to every run: live where possible, restarting the runs whose
-    /// state layout changes. Refused as a whole (nothing changes) if any run rejects it.
+    /// state layout changes. Refused as a whole (nothing changes) if any run rejects it: every
+    /// run's model is built (a [`pending`] build) before any run is touched.
     fn change_scenario(&mut self, scenario: Scenario) {
-        // Build every run's model before touching any run, so a refused change leaves all of
-        // them as they were, and no model is built twice.
-        let mut built = Vec::with_capacity(self.runs.len());
-        for run in &self.runs {
-            match run.spec.scenario(&scenario).and_then(Prepared::new) {
-                Ok(prepared) => built.push(prepared),
-                Err(e) => {
-                    self.warn(format!("change refused: {e}"));
-                    return;
-                }
-            }
+        let before = self.snapshot();
+        let old = std::mem::replace(&mut self.settings.scenario, scenario);
+        let specs = self.runs.iter().map(|r| r.spec.clone()).collect();
+        let refused = "change refused: ";
+        if let Err(e) = self.start_build(BuildKind::Change, Plan::Change, refused, specs, before) {
+            self.settings.scenario = old;
+            self.warn(format!("{refused}{e}"));
         }
-        self.settings.scenario = scenario;
-        let mut restarted = Vec::new();
-        for (run, prepared) in self.runs.iter_mut().zip(built) {
-            if let Applied::Restarted(why) = run.sim.apply_or_restart(prepared) {
-                restarted.push(format!("{} ({why})", run.id()));
-            }
-        }
-        self.notice = (!restarted.is_empty())
-            .then(|| Notice::info(format!("restarted {}", restarted.join(", "))));
     }
 
     /// Adds the run of `spec` at the others' time, so the comparison stays aligned.
@@ -263,14 +273,13 @@ impl Workbench {
         if self.settings.compare.iter().any(|s| s.has_id(&id)) {
             return;
         }
-        match self.fly(spec) {
-            Ok(mut run) => {
-                let steps = self.runs.first().map_or(0, |r| r.sim.step_index());
-                run.sim.advance(steps);
-                self.settings.compare.push(run.spec.clone());
-                self.runs.push(run);
-            }
-            Err(e) => self.warn(format!("cannot fly {e}")),
+        let before = self.snapshot();
+        self.settings.compare.push(spec.clone());
+        let refused = "cannot fly ";
+        if let Err(e) = self.start_build(BuildKind::AddRun, Plan::Add, refused, vec![spec], before)
+        {
+            self.settings.compare.retain(|s| !s.has_id(&id));
+            self.warn(format!("{refused}{e}"));
         }
     }
 
@@ -298,8 +307,9 @@ impl Workbench {
                 .runs
                 .iter()
                 .all(|r| *r.sim.status() == Status::Finished)
+                && self.pending.is_none()
             {
-                let _ = self.rebuild_runs();
+                let _ = self.rebuild_runs(BuildKind::Loop);
             }
         }
         if !self.settings.playing || !self.any_running() {

@@ -1,0 +1,93 @@
+//! Drives the workbench's pending build ([`crate::workbench::pending`]) from the frame loop:
+//! natively on a worker thread (the frame only polls for the result), in the browser — no
+//! threads — a slice of at most [`BUILD_BUDGET_S`] of work per frame. While a build is pending the
+//! frame keeps repainting, so the progress indicator moves.
+
+use crate::egui;
+use crate::workbench::Workbench;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::workbench::{BuildDone, BuildJob};
+use web_time::Instant;
+
+/// Time spent building per frame where the build runs in the frame [s]: with drawing, a frame
+/// stays near 60 Hz.
+pub const BUILD_BUDGET_S: f64 = 0.010;
+
+/// Work units per [`Workbench::advance_build`] call inside the budget (≈ 0.1–0.5 ms; one call
+/// overruns by at most one item, `N²` units, ≈ 1–3 ms at `N = 1000`).
+pub const UNITS_PER_CALL: u64 = 250_000;
+
+/// How often the progress indicator repaints while a worker builds.
+#[cfg(not(target_arch = "wasm32"))]
+const PROGRESS_REPAINT: std::time::Duration = std::time::Duration::from_millis(50);
+
+/// The driver's state: natively, the worker's channel.
+#[derive(Default)]
+pub struct BuildDriver {
+    #[cfg(not(target_arch = "wasm32"))]
+    worker: Option<std::sync::mpsc::Receiver<BuildDone>>,
+}
+
+impl BuildDriver {
+    /// Advances the pending build for this frame (see the module doc).
+    pub fn drive(&mut self, wb: &mut Workbench, ctx: &egui::Context) {
+        if !wb.is_building() {
+            return;
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        self.drive_worker(wb, ctx);
+        #[cfg(target_arch = "wasm32")]
+        {
+            advance_in_frame(wb, BUILD_BUDGET_S);
+            ctx.request_repaint();
+        }
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn drive_worker(&mut self, wb: &mut Workbench, ctx: &egui::Context) {
+        use std::sync::mpsc::TryRecvError;
+        if let Some(rx) = &self.worker {
+            match rx.try_recv() {
+                Ok(done) => {
+                    wb.deliver_build(done);
+                    self.worker = None;
+                }
+                Err(TryRecvError::Empty) => {}
+                // The worker died (a bug): finish the build here rather than never.
+                Err(TryRecvError::Disconnected) => {
+                    self.worker = None;
+                    wb.finish_build();
+                }
+            }
+        }
+        // A new build (none yet, or the last one superseded) goes to a fresh worker.
+        if let Some(job) = wb.take_build_job() {
+            self.worker = Some(spawn(job, ctx.clone()));
+        }
+        if wb.is_building() {
+            ctx.request_repaint_after(PROGRESS_REPAINT);
+        }
+    }
+}
+
+/// Runs `job` on a new thread; its result arrives on the returned channel.
+#[cfg(not(target_arch = "wasm32"))]
+fn spawn(job: BuildJob, ctx: egui::Context) -> std::sync::mpsc::Receiver<BuildDone> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        // The app may have moved on (superseded or closed): nobody waits then.
+        let _ = tx.send(job.run());
+        ctx.request_repaint();
+    });
+    rx
+}
+
+/// Advances the pending build in this thread for about `budget_s` (whole calls of
+/// [`UNITS_PER_CALL`]); returns the time spent [s]. The browser's driver, and the benches'.
+pub fn advance_in_frame(wb: &mut Workbench, budget_s: f64) -> f64 {
+    let t0 = Instant::now();
+    while wb.is_building() && t0.elapsed().as_secs_f64() < budget_s {
+        wb.advance_build(UNITS_PER_CALL);
+    }
+    t0.elapsed().as_secs_f64()
+}

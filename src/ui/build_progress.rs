@@ -1,0 +1,17 @@
+//! The progress indicator of runs being built off the frame (large Gram matrices,
+//! [`crate::workbench::pending`]), at the top of the controls while a build is pending.
+
+use super::{labels, theme};
+use crate::egui;
+use crate::workbench::BuildProgress;
+
+/// Draws the progress bar of the pending build, if there is one.
+pub fn build_progress_ui(ui: &mut egui::Ui, progress: Option<BuildProgress>) {
+    let Some(p) = progress else { return };
+    ui.add(
+        egui::ProgressBar::new(p.fraction as f32)
+            .text(labels::build_progress_text(&p))
+            .fill(theme::BUILD_PROGRESS),
+    )
+    .on_hover_text(labels::BUILD_HINT);
+}

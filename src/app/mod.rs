@@ -420,6 +420,7 @@ fn current_diagnostics<'a>(
 
 impl eframe::App for RkhsMracApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let t0 = Instant::now();
         if !self.styled {
             // Here rather than in `new` so every way of creating the app (tests too) gets it.
             theme::apply(ui.ctx());
@@ -464,6 +465,9 @@ impl eframe::App for RkhsMracApp {
         );
         for c in commands {
             self.apply(c);
+        }
+        if self.centers.dragging.is_some() {
+            self.stats.push_drag(t0.elapsed().as_secs_f32() * 1e3);
         }
     }
 

@@ -1,8 +1,14 @@
 //! Static diagnostics of a centre set over the velocity domain (SPEC §7.5): fill distance, power
 //! function, the dead-zone bound `d0` and the Gram spectrum. They do not affect the simulation.
+//!
+//! They are computed by [`RkhsDiagnosticsBuild`] in bounded items of work — the spectrum by
+//! [`SpectrumBuild`]'s columns, then the points of the domain in chunks (power function and fill
+//! distance of each chunk), then the centre separation — so a caller without threads can spread
+//! them over frames; [`RkhsTerm::diagnostics`] runs the same build to the end.
 
 use super::RkhsTerm;
-use super::gram::{min_separation, symmetric_spectrum};
+use super::gram::min_separation;
+use super::spectrum::SpectrumBuild;
 use crate::limits;
 use crate::scenario::DiagnosticsConfig;
 use crate::trajectory::Trajectory;
@@ -233,22 +239,243 @@ impl RkhsTerm {
         norm_pb: f64,
         lambda_min_q: f64,
     ) -> RkhsDiagnostics {
-        let (lo, hi) = symmetric_spectrum(&self.gram().matrix);
-        let all = || domain.grid.iter().chain(domain.curve.iter());
-        let power_sup = self.power_sup(all());
+        RkhsDiagnosticsBuild::new(self.clone(), domain.clone(), norm_pb, lambda_min_q).run()
+    }
+}
+
+/// Work units aimed at per chunk of domain points (a chunk is one item).
+const CHUNK_UNITS: u64 = 500_000;
+
+/// Where a [`RkhsDiagnosticsBuild`] stands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    /// The Gram spectrum.
+    Spectrum,
+    /// Points `from..` of the grid, then (index ≥ grid length) of the curve.
+    Points(usize),
+    /// `min_{i≠j} ‖ξ_i − ξ_j‖`.
+    Separation,
+    /// Done.
+    Done,
+}
+
+/// The §7.5 diagnostics of a term over a domain, under construction (see the module doc). It owns
+/// a copy of the term, so it can run anywhere while the run it describes flies on.
+#[derive(Debug, Clone)]
+pub struct RkhsDiagnosticsBuild {
+    term: RkhsTerm,
+    domain: VelocityDomain,
+    norm_pb: f64,
+    lambda_min_q: f64,
+    spectrum: SpectrumBuild,
+    stage: Stage,
+    /// Points per chunk and units per point (from the mean number of active centres).
+    chunk: usize,
+    point_units: u64,
+    power_grid: f64,
+    power_curve: f64,
+    fill_grid: f64,
+    fill_curve: f64,
+    separation: Option<f64>,
+    done: u64,
+}
+
+impl RkhsDiagnosticsBuild {
+    /// Starts the diagnostics of `term` over `domain`.
+    pub fn new(term: RkhsTerm, domain: VelocityDomain, norm_pb: f64, lambda_min_q: f64) -> Self {
+        let n = term.len() as u64;
+        // A point costs its k(x) (the active centres, squared through K⁻¹; every centre on the
+        // dense path) and its distance to every centre for the fill distance.
+        let mut active = Vec::new();
+        let points = domain.grid.iter().chain(domain.curve.iter());
+        let step = ((domain.grid.len() + domain.curve.len()) / 64).max(1);
+        let sampled: Vec<u64> = points
+            .step_by(step)
+            .map(|x| {
+                term.kernel_vector_sparse(x, &mut active);
+                active.len() as u64
+            })
+            .collect();
+        let mean = sampled.iter().sum::<u64>() / (sampled.len() as u64).max(1);
+        let point_units = (mean * mean).max(1) + n * super::staged::KERNEL_UNITS;
+        // At least a few points per chunk, so the dense path keeps a matrix product (a dense
+        // chunk at N = 1000 is then ≈ 8·10⁶ units).
+        let chunk = ((CHUNK_UNITS / point_units) as usize).clamp(8, DENSE_BLOCK);
+        Self {
+            spectrum: SpectrumBuild::new(&term.gram().matrix),
+            term,
+            domain,
+            norm_pb,
+            lambda_min_q,
+            stage: Stage::Spectrum,
+            chunk,
+            point_units,
+            power_grid: 0.0,
+            power_curve: 0.0,
+            fill_grid: 0.0,
+            fill_curve: 0.0,
+            separation: None,
+            done: 0,
+        }
+    }
+
+    fn n_points(&self) -> usize {
+        self.domain.grid.len() + self.domain.curve.len()
+    }
+
+    fn separation_units(&self) -> u64 {
+        let n = self.term.len() as u64;
+        n * n / 2 + 1
+    }
+
+    /// Total work (units of about one multiply-add; the points' share is an estimate fixed at
+    /// the start, so the count still reaches the total exactly).
+    pub fn total_work(&self) -> u64 {
+        self.spectrum.total_work()
+            + self.n_points() as u64 * self.point_units
+            + self.separation_units()
+    }
+
+    /// Work done so far.
+    pub fn work_done(&self) -> u64 {
+        self.done
+    }
+
+    /// Whether the diagnostics are complete.
+    pub fn is_done(&self) -> bool {
+        self.stage == Stage::Done
+    }
+
+    /// Does whole items until at least `budget` units are spent (at least one, unless done);
+    /// returns the units spent. An item is at most one spectrum column (`≈ 2N²` units) or one
+    /// chunk of points (`≈` [`CHUNK_UNITS`], or one point where a point costs more).
+    pub fn advance(&mut self, budget: u64) -> u64 {
+        let start = self.done;
+        while !self.is_done() && (self.done == start || self.done - start < budget) {
+            self.done += self.item();
+        }
+        self.done - start
+    }
+
+    /// Runs to the end.
+    pub fn run(mut self) -> RkhsDiagnostics {
+        self.advance(u64::MAX);
+        self.finish()
+    }
+
+    fn item(&mut self) -> u64 {
+        match self.stage {
+            Stage::Spectrum => {
+                let before = self.spectrum.work_done();
+                self.spectrum.advance(1);
+                if self.spectrum.is_done() {
+                    self.stage = Stage::Points(0);
+                }
+                self.spectrum.work_done() - before
+            }
+            Stage::Points(from) => {
+                let (g, total) = (self.domain.grid.len(), self.n_points());
+                // A chunk never straddles the grid and the curve: each keeps its own sup.
+                let to = if from < g {
+                    (from + self.chunk).min(g)
+                } else {
+                    (from + self.chunk).min(total)
+                };
+                let centers = self.term.centers();
+                if from < g {
+                    let pts = &self.domain.grid[from..to];
+                    self.power_grid = self.power_grid.max(self.term.power_sup(pts));
+                    self.fill_grid = self.fill_grid.max(fill_distance(pts, centers));
+                } else {
+                    let pts = &self.domain.curve[from - g..to - g];
+                    self.power_curve = self.power_curve.max(self.term.power_sup(pts));
+                    self.fill_curve = self.fill_curve.max(fill_distance(pts, centers));
+                }
+                self.stage = if to < total {
+                    Stage::Points(to)
+                } else {
+                    Stage::Separation
+                };
+                (to - from) as u64 * self.point_units
+            }
+            Stage::Separation => {
+                self.separation = min_separation(self.term.centers());
+                self.stage = Stage::Done;
+                self.separation_units()
+            }
+            Stage::Done => 0,
+        }
+    }
+
+    /// The diagnostics. Panics unless [`RkhsDiagnosticsBuild::is_done`] (a caller's bug).
+    pub fn finish(self) -> RkhsDiagnostics {
+        assert!(self.is_done(), "RkhsDiagnosticsBuild::finish before it is done");
+        let (lo, hi) = self.spectrum.result();
+        let power_sup = self.power_grid.max(self.power_curve);
         RkhsDiagnostics {
-            n_centers: self.len(),
+            n_centers: self.term.len(),
             gram_condition_number: hi / lo,
             gram_lambda_min: lo,
             gram_lambda_max: hi,
-            min_center_separation: min_separation(self.centers()),
-            fill_distance: fill_distance(all(), self.centers()),
-            fill_distance_curve: fill_distance(domain.curve.iter(), self.centers()),
+            min_center_separation: self.separation,
+            fill_distance: self.fill_grid.max(self.fill_curve),
+            fill_distance_curve: self.fill_curve,
             power_sup,
-            power_sup_curve: self.power_sup(domain.curve.iter()),
-            dead_zone_bound_d0: 2.0 * norm_pb * power_sup / lambda_min_q,
-            domain_box_lo: domain.box_lo.into(),
-            domain_box_hi: domain.box_hi.into(),
+            power_sup_curve: self.power_curve,
+            dead_zone_bound_d0: 2.0 * self.norm_pb * power_sup / self.lambda_min_q,
+            domain_box_lo: self.domain.box_lo.into(),
+            domain_box_hi: self.domain.box_hi.into(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::closed_loop::ClosedLoop;
+    use crate::rkhs::kernel::Kernel;
+    use crate::scenario::{ControllerKind, Scenario};
+
+    fn model(n: u32, l: f64, kernel: Kernel) -> ClosedLoop {
+        let mut s = Scenario::default();
+        s.controller.kind = ControllerKind::RkhsCube;
+        s.rkhs.cube.n_per_axis = n;
+        s.rkhs.cube.spacing = 0.8 / f64::from(n - 1);
+        s.rkhs.length_scale = l;
+        s.rkhs.kernel = kernel;
+        ClosedLoop::new(&s).expect("valid")
+    }
+
+    #[test]
+    fn diagnostics_in_slices_equal_those_in_one_go() {
+        for (n, l, kernel) in [
+            (3, 0.8, Kernel::Wendland31),
+            (6, 0.32, Kernel::Wendland32),
+            (5, 0.8, Kernel::Gaussian),
+        ] {
+            let m = model(n, l, kernel);
+            let term = m.rkhs().expect("rkhs");
+            let domain = VelocityDomain::sample(m.trajectory(), &Default::default());
+            let (pb, q) = (m.outer().norm_pb(), m.outer().lambda_min_q());
+            let whole = term.diagnostics(&domain, pb, q);
+            let mut b = RkhsDiagnosticsBuild::new(term.clone(), domain.clone(), pb, q);
+            let (total, mut items) = (b.total_work(), 0);
+            while !b.is_done() {
+                let before = b.work_done();
+                assert!(b.advance(1) > 0);
+                assert!(b.work_done() > before && b.work_done() <= total);
+                items += 1;
+            }
+            assert_eq!(b.work_done(), total);
+            assert!(items > n.pow(3) as usize, "{items} items");
+            assert_eq!(b.finish(), whole, "{kernel:?}");
+            // The fill distance and separation are exact maxima and minima: as computed directly.
+            let all = domain.grid.iter().chain(domain.curve.iter());
+            assert_eq!(whole.fill_distance, fill_distance(all, term.centers()));
+            assert_eq!(whole.min_center_separation, min_separation(term.centers()));
+            // sup P_N: the same to rounding as over the whole domain at once.
+            let sup = term.power_sup(domain.grid.iter().chain(domain.curve.iter()));
+            assert!((whole.power_sup - sup).abs() <= 1e-12, "{} vs {sup}", whole.power_sup);
         }
     }
 }

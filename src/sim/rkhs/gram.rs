@@ -78,21 +78,9 @@ pub struct Gram {
     pub inverse: DMatrix<f64>,
 }
 
-/// Smallest and largest eigenvalue of a symmetric matrix.
-pub fn symmetric_spectrum(m: &DMatrix<f64>) -> (f64, f64) {
-    let eig = m.clone().symmetric_eigen();
-    let lo = eig
-        .eigenvalues
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
-    let hi = eig
-        .eigenvalues
-        .iter()
-        .copied()
-        .fold(f64::NEG_INFINITY, f64::max);
-    (lo, hi)
-}
+/// Smallest and largest eigenvalue of a symmetric matrix ([`super::spectrum`]: the same sliceable
+/// recipe on every platform).
+pub use super::spectrum::symmetric_spectrum;
 
 impl Gram {
     /// Builds `K` (7.7) and `K⁻¹`; refuses coincident centres and singular or ill-conditioned `K`.

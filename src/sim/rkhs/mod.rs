@@ -21,6 +21,7 @@ pub mod grid;
 pub mod kernel;
 pub mod layout;
 pub mod moved;
+pub mod spectrum;
 pub mod staged;
 
 use gram::{Gram, GramError};

@@ -3,6 +3,7 @@
 //!
 //! * [`read_model`] — everything a view needs, so no caller indexes the state or the model;
 //! * [`build`] — a model built in bounded slices of work (large Gram matrices off the frame);
+//! * [`diagnostics_build`] — the static diagnostics in bounded slices of work;
 //! * [`changes`] — live changes (scenario edits, centre moves) and restarts;
 //! * [`status`] — where a run stands;
 //! * `growth` — online centre growth between steps (SPEC §22).
@@ -13,12 +14,14 @@
 
 pub mod build;
 pub mod changes;
+pub mod diagnostics_build;
 mod growth;
 pub mod read_model;
 pub mod status;
 
 pub use build::PreparedBuild;
 pub use changes::{Prepared, too_close};
+pub use diagnostics_build::StaticDiagnosticsBuild;
 pub use read_model::DeadZones;
 pub use status::{Applied, ChangeError, Status};
 

@@ -6,6 +6,9 @@
 //!   check of `K⁻¹`;
 //! * **the browser driver**: the app's per-frame driver (`advance_in_frame`, a 10 ms budget)
 //!   building the N = 1000 cube in this thread: frames taken and the longest frame's build time;
+//! * **the diagnostics**: the static diagnostics at N = 343 and 1000 in one go (the native
+//!   worker's job) and in the browser driver's slices (frames of 10 ms), the Gram spectrum by the
+//!   sliced recipe against nalgebra's full `symmetric_eigen`;
 //! * **the drag frame**: the real app driven by egui_kittest (no GPU: the 3D views tessellate,
 //!   nothing is rasterised), the 10×10×10 cube loaded, a centre dragged over 30 frames; the
 //!   app's own time per drag frame (its frame report's "drag frames"), median and max.
@@ -13,9 +16,12 @@
 //! Run with `cargo bench --bench frames` (`-- --quick` for fewer repetitions).
 
 use egui_kittest::Harness;
-use rkhs_mrac::app::building::{BUILD_BUDGET_S, UNITS_PER_CALL, advance_in_frame};
+use rkhs_mrac::app::building::{
+    BUILD_BUDGET_S, DiagnosticsSlices, UNITS_PER_CALL, advance_in_frame,
+};
 use rkhs_mrac::app::{Persisted, RkhsMracApp};
 use rkhs_mrac::egui;
+use rkhs_mrac::sim::rkhs::spectrum::symmetric_spectrum;
 use rkhs_mrac::sim::{ControllerKind, PreparedBuild, Scenario, Simulation};
 use rkhs_mrac::workbench::{RunControl, RunSpec, ScenarioEdit, Settings, Workbench};
 use std::time::Instant;
@@ -142,6 +148,52 @@ fn browser_driver_rows() {
     );
 }
 
+fn diagnostics_rows() {
+    println!();
+    println!("static diagnostics (cube n³, ℓ tied, default domain: 9 621 points)");
+    println!(
+        "{:>5} {:>12} {:>12} {:>14} {:>10} {:>16} {:>12}",
+        "N", "one go [s]", "spectrum [s]", "nalgebra [s]", "frames", "longest frame", "|Δλ_min|/λ"
+    );
+    for n in [7u32, 10] {
+        let sim = Simulation::new(cube(n)).expect("valid");
+        let t0 = Instant::now();
+        let whole = sim.clone().static_diagnostics().clone();
+        let one_go = t0.elapsed().as_secs_f64();
+        let k = &sim.model().rkhs().expect("rkhs").gram().matrix;
+        let t0 = Instant::now();
+        let (lo, _) = symmetric_spectrum(k);
+        let spectrum = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let ev = k.clone().symmetric_eigen().eigenvalues;
+        let full = t0.elapsed().as_secs_f64();
+        let want_lo = ev.iter().copied().fold(f64::INFINITY, f64::min);
+        let mut sliced = sim.clone();
+        let mut driver = DiagnosticsSlices::default();
+        let (mut frames, mut longest) = (0, 0.0_f64);
+        loop {
+            let t = Instant::now();
+            let done = driver.drive(&mut sliced, BUILD_BUDGET_S);
+            longest = longest.max(t.elapsed().as_secs_f64());
+            frames += 1;
+            if done {
+                break;
+            }
+        }
+        assert_eq!(sliced.static_diagnostics(), &whole, "the same numbers");
+        println!(
+            "{:>5} {:>12.3} {:>12.3} {:>14.3} {:>10} {:>13.2} ms {:>12.1e}",
+            n.pow(3),
+            one_go,
+            spectrum,
+            full,
+            frames,
+            longest * 1e3,
+            (lo - want_lo).abs() / want_lo
+        );
+    }
+}
+
 /// The app at N = 1000 with a centre dragged over `frames` frames.
 fn drag_rows(frames: usize) {
     println!();
@@ -202,9 +254,15 @@ fn drag_rows(frames: usize) {
     h.run_steps(2);
     let (median_ms, max_ms, n) = h.state().stats().drag_ms().expect("drag frames recorded");
     let max_wall = walls.iter().copied().fold(0.0, f64::max);
+    if std::env::var_os("FRAMES_DEBUG").is_some() {
+        println!("{walls:.1?}");
+    }
+    let over = walls.iter().filter(|&&w| w > 30.0).count();
+    let med = median(&mut walls);
+    let p90 = walls[walls.len() * 9 / 10];
     println!(
-        "drag frames: median {median_ms:.2} ms, max {max_ms:.2} ms (n {n}); the harness's whole frame (with tessellation): median {:.2} ms, max {max_wall:.2} ms",
-        median(&mut walls)
+        "drag frames: median {median_ms:.2} ms, max {max_ms:.2} ms (n {n}); the harness's whole frame (with tessellation): median {med:.2} ms, p90 {p90:.2} ms, max {max_wall:.2} ms, {over} of {} over 30 ms",
+        walls.len()
     );
     let moved = h.state().workbench().focused().expect("focus");
     assert_eq!(
@@ -221,5 +279,6 @@ fn main() {
     println!("rkhs-mrac frames at large N — medians of {reps}, release build");
     setup_rows(reps);
     browser_driver_rows();
+    diagnostics_rows();
     drag_rows(30);
 }

@@ -1,9 +1,11 @@
 //! Drives the workbench's pending build ([`crate::workbench::pending`]) from the frame loop:
 //! natively on a worker thread (the frame only polls for the result), in the browser — no
 //! threads — a slice of at most [`BUILD_BUDGET_S`] of work per frame. While a build is pending the
-//! frame keeps repainting, so the progress indicator moves.
+//! frame keeps repainting, so the progress indicator moves. [`DiagnosticsSlices`] does the same
+//! for the static diagnostics in the browser (natively they have their own worker, `app/mod.rs`).
 
 use crate::egui;
+use crate::sim::{Simulation, StaticDiagnosticsBuild};
 use crate::workbench::Workbench;
 #[cfg(not(target_arch = "wasm32"))]
 use crate::workbench::{BuildDone, BuildJob};
@@ -90,4 +92,46 @@ pub fn advance_in_frame(wb: &mut Workbench, budget_s: f64) -> f64 {
         wb.advance_build(UNITS_PER_CALL);
     }
     t0.elapsed().as_secs_f64()
+}
+
+/// The focused run's static diagnostics being computed in slices (the browser's driver; natively
+/// only the benches use it).
+#[derive(Default)]
+pub struct DiagnosticsSlices {
+    build: Option<StaticDiagnosticsBuild>,
+}
+
+impl DiagnosticsSlices {
+    /// Advances the diagnostics of `sim`'s current model for about `budget_s` (starting them if
+    /// needed; a build for an older model is dropped). Returns whether they are complete — then
+    /// stored in `sim` ([`Simulation::set_static_diagnostics`]).
+    pub fn drive(&mut self, sim: &mut Simulation, budget_s: f64) -> bool {
+        let generation = sim.generation();
+        if self
+            .build
+            .as_ref()
+            .is_none_or(|b| b.generation() != generation)
+        {
+            self.build = sim.static_diagnostics_build();
+        }
+        let Some(build) = self.build.as_mut() else {
+            return true; // cached
+        };
+        let t0 = Instant::now();
+        while !build.is_done() && t0.elapsed().as_secs_f64() < budget_s {
+            build.advance(UNITS_PER_CALL);
+        }
+        if !build.is_done() {
+            return false;
+        }
+        if let Some(b) = self.build.take() {
+            sim.set_static_diagnostics(generation, b.finish());
+        }
+        true
+    }
+
+    /// The fraction done of the diagnostics being computed, if any.
+    pub fn fraction(&self) -> Option<f64> {
+        self.build.as_ref().map(StaticDiagnosticsBuild::fraction)
+    }
 }

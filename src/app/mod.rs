@@ -78,6 +78,9 @@ pub struct RkhsMracApp {
     diagnostics_worker: Option<(u64, std::sync::mpsc::Receiver<StaticDiagnostics>)>,
     /// Drives the runs being built (a worker natively, slices per frame in the browser).
     builder: building::BuildDriver,
+    /// In the browser, the diagnostics being computed in slices per frame.
+    #[cfg(target_arch = "wasm32")]
+    diagnostics_slices: building::DiagnosticsSlices,
     file_menu: FileMenu,
     tab: Tab,
     analysis: AnalysisState,
@@ -150,6 +153,8 @@ impl RkhsMracApp {
             #[cfg(not(target_arch = "wasm32"))]
             diagnostics_worker: None,
             builder: building::BuildDriver::default(),
+            #[cfg(target_arch = "wasm32")]
+            diagnostics_slices: building::DiagnosticsSlices::default(),
             file_menu: FileMenu::default(),
             tab: persisted.tab,
             analysis: AnalysisState::default(),
@@ -241,10 +246,14 @@ impl RkhsMracApp {
 
     /// Recomputes the focused run's static diagnostics when its model changed (a new generation),
     /// except while a centre is being dragged (each move would recompute the power function over
-    /// 9 621 points). Natively on a worker thread (the Gram spectrum is `O(N³)`: seconds at
-    /// N = 1000), picked up by a later frame; in the browser within the frame.
+    /// 9 621 points) or runs are being built (they are about to be replaced). Natively on a worker
+    /// thread (the Gram spectrum is `O(N³)`: ≈ 1 s at N = 1000), picked up by a later frame; in
+    /// the browser in slices of [`building::BUILD_BUDGET_S`] per frame.
     fn refresh_diagnostics(&mut self, ctx: &egui::Context) {
-        if self.current_diagnostics().is_some() || self.centers.dragging.is_some() {
+        if self.current_diagnostics().is_some()
+            || self.centers.dragging.is_some()
+            || self.workbench.is_building()
+        {
             return;
         }
         let Some(run) = self.workbench.focused_mut() else {
@@ -252,7 +261,13 @@ impl RkhsMracApp {
         };
         let generation = run.sim.generation();
         #[cfg(target_arch = "wasm32")]
-        let _ = ctx;
+        if !self
+            .diagnostics_slices
+            .drive(&mut run.sim, building::BUILD_BUDGET_S)
+        {
+            ctx.request_repaint();
+            return;
+        }
         #[cfg(not(target_arch = "wasm32"))]
         {
             if let Some((g, rx)) = &self.diagnostics_worker

@@ -41,5 +41,6 @@ pub use metrics::{Metrics, StaticDiagnostics};
 pub use result::{RunResult, run, run_while};
 pub use scenario::{ControllerKind, DisturbanceKind, Scenario, ScenarioError};
 pub use simulation::{
-    Applied, ChangeError, DeadZones, Prepared, PreparedBuild, Simulation, Status,
+    Applied, ChangeError, DeadZones, Prepared, PreparedBuild, Simulation, StaticDiagnosticsBuild,
+    Status,
 };

@@ -409,7 +409,10 @@ impl RkhsDiagnosticsBuild {
 
     /// The diagnostics. Panics unless [`RkhsDiagnosticsBuild::is_done`] (a caller's bug).
     pub fn finish(self) -> RkhsDiagnostics {
-        assert!(self.is_done(), "RkhsDiagnosticsBuild::finish before it is done");
+        assert!(
+            self.is_done(),
+            "RkhsDiagnosticsBuild::finish before it is done"
+        );
         let (lo, hi) = self.spectrum.result();
         let power_sup = self.power_grid.max(self.power_curve);
         RkhsDiagnostics {
@@ -475,7 +478,11 @@ mod tests {
             assert_eq!(whole.min_center_separation, min_separation(term.centers()));
             // sup P_N: the same to rounding as over the whole domain at once.
             let sup = term.power_sup(domain.grid.iter().chain(domain.curve.iter()));
-            assert!((whole.power_sup - sup).abs() <= 1e-12, "{} vs {sup}", whole.power_sup);
+            assert!(
+                (whole.power_sup - sup).abs() <= 1e-12,
+                "{} vs {sup}",
+                whole.power_sup
+            );
         }
     }
 }

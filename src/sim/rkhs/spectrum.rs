@@ -58,7 +58,11 @@ impl SpectrumBuild {
             n,
             d: Vec::with_capacity(n),
             e: Vec::with_capacity(n.saturating_sub(1)),
-            stage: if n == 0 { Stage::Done } else { Stage::Reduce(0) },
+            stage: if n == 0 {
+                Stage::Done
+            } else {
+                Stage::Reduce(0)
+            },
             done: 0,
             result: (f64::NAN, f64::NAN),
         }
@@ -181,12 +185,17 @@ fn extremes(d: &[f64], e: &[f64]) -> (f64, f64) {
         let right = if i + 1 < n { e[i].abs() } else { 0.0 };
         left + right
     };
-    let lo = (0..n).map(|i| d[i] - radius(i)).fold(f64::INFINITY, f64::min);
+    let lo = (0..n)
+        .map(|i| d[i] - radius(i))
+        .fold(f64::INFINITY, f64::min);
     let hi = (0..n)
         .map(|i| d[i] + radius(i))
         .fold(f64::NEG_INFINITY, f64::max);
     let scale = lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
-    let (lo, hi) = (lo - scale * 4.0 * f64::EPSILON, hi + scale * 4.0 * f64::EPSILON);
+    let (lo, hi) = (
+        lo - scale * 4.0 * f64::EPSILON,
+        hi + scale * 4.0 * f64::EPSILON,
+    );
     // A zero pivot is replaced by a tiny negative one (LAPACK's pivmin).
     let pivmin = f64::MIN_POSITIVE * e.iter().map(|x| x * x).fold(1.0, f64::max);
     let below = |x: f64| {
@@ -275,14 +284,24 @@ mod tests {
         assert!(rel(hi, want_hi) <= 1e-12, "{what}: λ_max {hi} vs {want_hi}");
         // λ_min to 1e-12 relative where K is well conditioned, to 1e-12 ‖K‖ where it is not.
         let tol = 1e-12 * cond.max(1.0).min(1e3);
-        assert!(rel(lo, want_lo) <= tol, "{what}: λ_min {lo} vs {want_lo} (cond {cond:.2e})");
-        assert!((lo - want_lo).abs() <= 1e-12 * want_hi, "{what}: λ_min absolute");
+        assert!(
+            rel(lo, want_lo) <= tol,
+            "{what}: λ_min {lo} vs {want_lo} (cond {cond:.2e})"
+        );
+        assert!(
+            (lo - want_lo).abs() <= 1e-12 * want_hi,
+            "{what}: λ_min absolute"
+        );
     }
 
     #[test]
     fn the_extremes_are_nalgebras_on_gram_matrices_of_every_kernel() {
         for kernel in Kernel::ALL {
-            assert_agrees(&gram(5, 0.2, 0.4, kernel), 1_000, &format!("{kernel:?} tied"));
+            assert_agrees(
+                &gram(5, 0.2, 0.4, kernel),
+                1_000,
+                &format!("{kernel:?} tied"),
+            );
             assert_agrees(&gram(4, 0.3, 0.8, kernel), 50, &format!("{kernel:?} wide"));
         }
         assert_agrees(&gram(7, 0.2, 0.4, Kernel::Wendland31), 100_000, "N = 343");
@@ -294,13 +313,19 @@ mod tests {
         assert_eq!(symmetric_spectrum(&one), (2.5, 2.5));
         let diag = DMatrix::from_diagonal(&DVector::from_vec(vec![3.0, 1.0, 2.0]));
         let (lo, hi) = symmetric_spectrum(&diag);
-        assert!((lo - 1.0).abs() < 1e-15 && (hi - 3.0).abs() < 1e-15, "{lo} {hi}");
+        assert!(
+            (lo - 1.0).abs() < 1e-15 && (hi - 3.0).abs() < 1e-15,
+            "{lo} {hi}"
+        );
         let mut m = DMatrix::from_fn(6, 6, |i, j| 1.0 / (1.0 + i as f64 + j as f64));
         m[(0, 0)] = -4.0;
         assert_agrees(&(&m * m.transpose() + DMatrix::identity(6, 6)), 1, "SPD");
         let (lo, hi) = symmetric_spectrum(&m);
         let (want_lo, want_hi) = nalgebra_extremes(&m);
-        assert!((lo - want_lo).abs() < 1e-13 && (hi - want_hi).abs() < 1e-13, "indefinite");
+        assert!(
+            (lo - want_lo).abs() < 1e-13 && (hi - want_hi).abs() < 1e-13,
+            "indefinite"
+        );
         let mut bad = diag.clone();
         bad[(1, 1)] = f64::NAN;
         assert!(symmetric_spectrum(&bad).0.is_nan());

@@ -51,9 +51,9 @@ impl StaticDiagnosticsBuild {
 
     /// Fraction done, in `[0, 1]`.
     pub fn fraction(&self) -> f64 {
-        self.rkhs.as_ref().map_or(1.0, |b| {
-            b.work_done() as f64 / b.total_work().max(1) as f64
-        })
+        self.rkhs
+            .as_ref()
+            .map_or(1.0, |b| b.work_done() as f64 / b.total_work().max(1) as f64)
     }
 
     /// The diagnostics. Panics unless [`StaticDiagnosticsBuild::is_done`] (a caller's bug).
@@ -76,7 +76,9 @@ impl Simulation {
             return None;
         }
         let grown = self.model.n_centers() != self.scenario.n_centers();
-        let initial = grown.then(|| ClosedLoop::new(&self.scenario).ok()).flatten();
+        let initial = grown
+            .then(|| ClosedLoop::new(&self.scenario).ok())
+            .flatten();
         let model = initial.as_ref().unwrap_or(&self.model);
         Some(StaticDiagnosticsBuild::new(self.generation, model, self))
     }
@@ -89,7 +91,11 @@ mod tests {
 
     #[test]
     fn a_sliced_build_gives_what_static_diagnostics_gives() {
-        for kind in [ControllerKind::Mrac, ControllerKind::RkhsCube, ControllerKind::RkhsTorus] {
+        for kind in [
+            ControllerKind::Mrac,
+            ControllerKind::RkhsCube,
+            ControllerKind::RkhsTorus,
+        ] {
             let mut scenario = Scenario::default();
             scenario.controller.kind = kind;
             let mut sim = Simulation::new(scenario).expect("valid");
@@ -97,7 +103,11 @@ mod tests {
             let mut last = b.fraction();
             while !b.is_done() {
                 b.advance(10_000);
-                assert!(b.fraction() > last && b.fraction() <= 1.0, "{kind:?} {last} {}", b.fraction());
+                assert!(
+                    b.fraction() > last && b.fraction() <= 1.0,
+                    "{kind:?} {last} {}",
+                    b.fraction()
+                );
                 last = b.fraction();
             }
             assert_eq!(b.fraction(), 1.0);

@@ -283,7 +283,7 @@ mod tests {
         let cond = want_hi / want_lo;
         assert!(rel(hi, want_hi) <= 1e-12, "{what}: λ_max {hi} vs {want_hi}");
         // λ_min to 1e-12 relative where K is well conditioned, to 1e-12 ‖K‖ where it is not.
-        let tol = 1e-12 * cond.max(1.0).min(1e3);
+        let tol = 1e-12 * cond.clamp(1.0, 1e3);
         assert!(
             rel(lo, want_lo) <= tol,
             "{what}: λ_min {lo} vs {want_lo} (cond {cond:.2e})"

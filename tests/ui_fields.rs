@@ -64,6 +64,16 @@ fn type_ten(h: &mut Harness<'static, RkhsMracApp>, label: &str) -> Scenario {
     }
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
+    // A large layout (10³ centres) is built off the frame, on a worker natively: wait for it.
+    let t0 = std::time::Instant::now();
+    while h.state().workbench().is_building() {
+        assert!(
+            t0.elapsed().as_secs() < 120,
+            "{label}: the build never completed"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.run_steps(1);
+    }
     before.scenario
 }
 

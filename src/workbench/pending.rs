@@ -32,8 +32,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Largest total work (the core's units, [`PreparedBuild::total_work`]) a command builds in its
-/// own frame: 4·10⁶ units, one cube of ≈ 150 centres (≈ 4–8 ms natively, about a 60 Hz frame in
-/// the browser). Every shipped preset builds below it.
+/// own frame: 4·10⁶ units, one cube of ≈ 150 centres (≈ 2 ms natively at the ≈ 2·10³ units/µs
+/// `benches/frames.rs` measures, a few ms in the browser: well inside a 60 Hz frame). Every
+/// shipped preset builds below it.
 pub const SYNC_MAX_WORK: u64 = 4_000_000;
 
 /// Units a worker does between two progress reports (≈ 1 ms natively).

@@ -23,11 +23,13 @@ pub const UNITS_PER_CALL: u64 = 250_000;
 #[cfg(not(target_arch = "wasm32"))]
 const PROGRESS_REPAINT: std::time::Duration = std::time::Duration::from_millis(50);
 
-/// The driver's state: natively, the worker's channel.
+/// The driver's state: natively, the worker's channel; and what the log line says when a build
+/// ends (when it started, frames, the longest time spent building in one frame).
 #[derive(Default)]
 pub struct BuildDriver {
     #[cfg(not(target_arch = "wasm32"))]
     worker: Option<std::sync::mpsc::Receiver<BuildDone>>,
+    started: Option<(Instant, u32, f64)>,
 }
 
 impl BuildDriver {
@@ -36,12 +38,25 @@ impl BuildDriver {
         if !wb.is_building() {
             return;
         }
+        let t0 = Instant::now();
         #[cfg(not(target_arch = "wasm32"))]
         self.drive_worker(wb, ctx);
         #[cfg(target_arch = "wasm32")]
         {
             advance_in_frame(wb, BUILD_BUDGET_S);
             ctx.request_repaint();
+        }
+        let spent = t0.elapsed().as_secs_f64();
+        let (start, frames, longest) = self.started.get_or_insert((t0, 0, 0.0));
+        *frames += 1;
+        *longest = longest.max(spent);
+        if !wb.is_building() {
+            log::info!(
+                "runs built in {:.2} s over {frames} frames (longest in one frame {:.1} ms)",
+                start.elapsed().as_secs_f64(),
+                *longest * 1e3
+            );
+            self.started = None;
         }
     }
 

@@ -15,6 +15,23 @@ use web_time::Instant;
 /// stays near 60 Hz.
 pub const BUILD_BUDGET_S: f64 = 0.010;
 
+/// Most time spent building in one frame [s], where frames are slow anyway (see
+/// [`frame_budget_s`]).
+pub const MAX_BUILD_BUDGET_S: f64 = 0.050;
+
+/// The time a frame may spend building, given the interval between the last frames [s]: at
+/// least [`BUILD_BUDGET_S`]; a quarter of the interval where frames already take longer than
+/// 40 ms (a software renderer, a slow device), at most [`MAX_BUILD_BUDGET_S`] — the frame rate
+/// then drops by a fifth at most, instead of a build taking minutes at a fixed 10 ms per slow
+/// frame.
+pub fn frame_budget_s(interval_s: f64) -> f64 {
+    if interval_s.is_finite() {
+        (0.25 * interval_s).clamp(BUILD_BUDGET_S, MAX_BUILD_BUDGET_S)
+    } else {
+        BUILD_BUDGET_S
+    }
+}
+
 /// Work units per [`Workbench::advance_build`] call inside the budget (≈ 0.1–0.5 ms; one call
 /// overruns by at most one item, `N²` units, ≈ 1–3 ms at `N = 1000`).
 pub const UNITS_PER_CALL: u64 = 250_000;
@@ -33,17 +50,21 @@ pub struct BuildDriver {
 }
 
 impl BuildDriver {
-    /// Advances the pending build for this frame (see the module doc).
-    pub fn drive(&mut self, wb: &mut Workbench, ctx: &egui::Context) {
+    /// Advances the pending build for this frame (see the module doc); `interval_s` is the time
+    /// between the last frames ([`frame_budget_s`]).
+    pub fn drive(&mut self, wb: &mut Workbench, ctx: &egui::Context, interval_s: f64) {
         if !wb.is_building() {
             return;
         }
         let t0 = Instant::now();
         #[cfg(not(target_arch = "wasm32"))]
-        self.drive_worker(wb, ctx);
+        {
+            let _ = interval_s;
+            self.drive_worker(wb, ctx);
+        }
         #[cfg(target_arch = "wasm32")]
         {
-            advance_in_frame(wb, BUILD_BUDGET_S);
+            advance_in_frame(wb, frame_budget_s(interval_s));
             ctx.request_repaint();
         }
         let spent = t0.elapsed().as_secs_f64();
@@ -148,5 +169,19 @@ impl DiagnosticsSlices {
     /// The fraction done of the diagnostics being computed, if any.
     pub fn fraction(&self) -> Option<f64> {
         self.build.as_ref().map(StaticDiagnosticsBuild::fraction)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_frame_budget_grows_only_where_frames_are_slow() {
+        assert_eq!(frame_budget_s(1.0 / 60.0), BUILD_BUDGET_S);
+        assert_eq!(frame_budget_s(0.0), BUILD_BUDGET_S);
+        assert_eq!(frame_budget_s(f64::NAN), BUILD_BUDGET_S);
+        assert!((frame_budget_s(0.1) - 0.025).abs() < 1e-15);
+        assert_eq!(frame_budget_s(0.8), MAX_BUILD_BUDGET_S);
     }
 }

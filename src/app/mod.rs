@@ -248,8 +248,8 @@ impl RkhsMracApp {
     /// except while a centre is being dragged (each move would recompute the power function over
     /// 9 621 points) or runs are being built (they are about to be replaced). Natively on a worker
     /// thread (the Gram spectrum is `O(N³)`: ≈ 1 s at N = 1000), picked up by a later frame; in
-    /// the browser in slices of [`building::BUILD_BUDGET_S`] per frame.
-    fn refresh_diagnostics(&mut self, ctx: &egui::Context) {
+    /// the browser in slices of [`building::frame_budget_s`] per frame.
+    fn refresh_diagnostics(&mut self, ctx: &egui::Context, interval_s: f64) {
         if self.current_diagnostics().is_some()
             || self.centers.dragging.is_some()
             || self.workbench.is_building()
@@ -260,10 +260,12 @@ impl RkhsMracApp {
             return;
         };
         let generation = run.sim.generation();
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = interval_s;
         #[cfg(target_arch = "wasm32")]
         if !self
             .diagnostics_slices
-            .drive(&mut run.sim, building::BUILD_BUDGET_S)
+            .drive(&mut run.sim, building::frame_budget_s(interval_s))
         {
             ctx.request_repaint();
             return;
@@ -446,9 +448,11 @@ impl eframe::App for RkhsMracApp {
             self.cameras = ViewCameras::default();
         }
         self.shortcuts_open ^= keys.toggle_overlay;
-        self.builder.drive(&mut self.workbench, ui.ctx());
+        let interval_s = ui.input(|i| f64::from(i.unstable_dt));
+        self.builder
+            .drive(&mut self.workbench, ui.ctx(), interval_s);
         self.advance(ui, frame);
-        self.refresh_diagnostics(ui.ctx());
+        self.refresh_diagnostics(ui.ctx(), interval_s);
         let mut commands = keys.commands;
         egui::Panel::top("top_bar").show(ui, |ui| {
             commands.extend(top_bar::top_bar_ui(

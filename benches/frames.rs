@@ -169,6 +169,10 @@ fn diagnostics_rows() {
         let full = t0.elapsed().as_secs_f64();
         let want_lo = ev.iter().copied().fold(f64::INFINITY, f64::min);
         let mut sliced = sim.clone();
+        let t0 = Instant::now();
+        let b = sliced.static_diagnostics_build().expect("not cached");
+        let start_ms = t0.elapsed().as_secs_f64() * 1e3;
+        drop(b);
         let mut driver = DiagnosticsSlices::default();
         let (mut frames, mut longest) = (0, 0.0_f64);
         loop {
@@ -191,6 +195,7 @@ fn diagnostics_rows() {
             longest * 1e3,
             (lo - want_lo).abs() / want_lo
         );
+        println!("      (starting the build, copies of K and K⁻¹: {start_ms:.2} ms)");
     }
 }
 

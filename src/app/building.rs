@@ -142,6 +142,8 @@ impl DiagnosticsSlices {
     /// needed; a build for an older model is dropped). Returns whether they are complete — then
     /// stored in `sim` ([`Simulation::set_static_diagnostics`]).
     pub fn drive(&mut self, sim: &mut Simulation, budget_s: f64) -> bool {
+        // Starting counts against the budget: it copies the term (K and K⁻¹, 16 MB at N = 1000).
+        let t0 = Instant::now();
         let generation = sim.generation();
         if self
             .build
@@ -153,7 +155,6 @@ impl DiagnosticsSlices {
         let Some(build) = self.build.as_mut() else {
             return true; // cached
         };
-        let t0 = Instant::now();
         while !build.is_done() && t0.elapsed().as_secs_f64() < budget_s {
             build.advance(UNITS_PER_CALL);
         }

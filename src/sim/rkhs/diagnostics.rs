@@ -267,7 +267,8 @@ pub struct RkhsDiagnosticsBuild {
     domain: VelocityDomain,
     norm_pb: f64,
     lambda_min_q: f64,
-    spectrum: SpectrumBuild,
+    /// Made by the first item (its copy of `K` then costs that item, not the constructor).
+    spectrum: Option<SpectrumBuild>,
     stage: Stage,
     /// Points per chunk and units per point (from the mean number of active centres).
     chunk: usize,
@@ -302,7 +303,7 @@ impl RkhsDiagnosticsBuild {
         // chunk at N = 1000 is then ≈ 8·10⁶ units).
         let chunk = ((CHUNK_UNITS / point_units) as usize).clamp(8, DENSE_BLOCK);
         Self {
-            spectrum: SpectrumBuild::new(&term.gram().matrix),
+            spectrum: None,
             term,
             domain,
             norm_pb,
@@ -331,7 +332,7 @@ impl RkhsDiagnosticsBuild {
     /// Total work (units of about one multiply-add; the points' share is an estimate fixed at
     /// the start, so the count still reaches the total exactly).
     pub fn total_work(&self) -> u64 {
-        self.spectrum.total_work()
+        SpectrumBuild::work_for(self.term.len())
             + self.n_points() as u64 * self.point_units
             + self.separation_units()
     }
@@ -366,12 +367,16 @@ impl RkhsDiagnosticsBuild {
     fn item(&mut self) -> u64 {
         match self.stage {
             Stage::Spectrum => {
-                let before = self.spectrum.work_done();
-                self.spectrum.advance(1);
-                if self.spectrum.is_done() {
+                let Some(spectrum) = self.spectrum.as_mut() else {
+                    self.spectrum = Some(SpectrumBuild::new(&self.term.gram().matrix));
+                    return 0;
+                };
+                let before = spectrum.work_done();
+                spectrum.advance(1);
+                if spectrum.is_done() {
                     self.stage = Stage::Points(0);
                 }
-                self.spectrum.work_done() - before
+                spectrum.work_done() - before
             }
             Stage::Points(from) => {
                 let (g, total) = (self.domain.grid.len(), self.n_points());
@@ -413,7 +418,10 @@ impl RkhsDiagnosticsBuild {
             self.is_done(),
             "RkhsDiagnosticsBuild::finish before it is done"
         );
-        let (lo, hi) = self.spectrum.result();
+        let (lo, hi) = self
+            .spectrum
+            .as_ref()
+            .map_or((f64::NAN, f64::NAN), SpectrumBuild::result);
         let power_sup = self.power_grid.max(self.power_curve);
         RkhsDiagnostics {
             n_centers: self.term.len(),

@@ -8,6 +8,7 @@
 //! persist as JSON in eframe storage (`persistence`: a file natively, `localStorage` in the
 //! browser); simulations are rebuilt, never persisted.
 
+pub mod building;
 mod frame_stats;
 pub mod persistence;
 pub mod shortcuts;
@@ -18,6 +19,7 @@ pub use frame_stats::FrameStats;
 use crate::egui;
 use crate::sim::StaticDiagnostics;
 use crate::ui::analysis::{AnalysisState, FRAME_BUDGET_S, analysis_ui};
+use crate::ui::build_progress::build_progress_ui;
 use crate::ui::controls::{ControlsContext, controls_ui};
 use crate::ui::file_menu::{FileMenu, clear_startup_link, startup_link};
 use crate::ui::notice::notice_ui;
@@ -74,6 +76,11 @@ pub struct RkhsMracApp {
     /// Natively, the diagnostics being computed on a worker thread, for that generation.
     #[cfg(not(target_arch = "wasm32"))]
     diagnostics_worker: Option<(u64, std::sync::mpsc::Receiver<StaticDiagnostics>)>,
+    /// Drives the runs being built (a worker natively, slices per frame in the browser).
+    builder: building::BuildDriver,
+    /// In the browser, the diagnostics being computed in slices per frame.
+    #[cfg(target_arch = "wasm32")]
+    diagnostics_slices: building::DiagnosticsSlices,
     file_menu: FileMenu,
     tab: Tab,
     analysis: AnalysisState,
@@ -145,6 +152,9 @@ impl RkhsMracApp {
             diagnostics: None,
             #[cfg(not(target_arch = "wasm32"))]
             diagnostics_worker: None,
+            builder: building::BuildDriver::default(),
+            #[cfg(target_arch = "wasm32")]
+            diagnostics_slices: building::DiagnosticsSlices::default(),
             file_menu: FileMenu::default(),
             tab: persisted.tab,
             analysis: AnalysisState::default(),
@@ -236,18 +246,30 @@ impl RkhsMracApp {
 
     /// Recomputes the focused run's static diagnostics when its model changed (a new generation),
     /// except while a centre is being dragged (each move would recompute the power function over
-    /// 9 621 points). Natively on a worker thread (the Gram spectrum is `O(N³)`: seconds at
-    /// N = 1000), picked up by a later frame; in the browser within the frame.
-    fn refresh_diagnostics(&mut self, ctx: &egui::Context) {
-        if self.current_diagnostics().is_some() || self.centers.dragging.is_some() {
+    /// 9 621 points) or runs are being built (they are about to be replaced). Natively on a worker
+    /// thread (the Gram spectrum is `O(N³)`: ≈ 1 s at N = 1000), picked up by a later frame; in
+    /// the browser in slices of [`building::frame_budget_s`] per frame.
+    fn refresh_diagnostics(&mut self, ctx: &egui::Context, interval_s: f64) {
+        if self.current_diagnostics().is_some()
+            || self.centers.dragging.is_some()
+            || self.workbench.is_building()
+        {
             return;
         }
         let Some(run) = self.workbench.focused_mut() else {
             return;
         };
         let generation = run.sim.generation();
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = interval_s;
         #[cfg(target_arch = "wasm32")]
-        let _ = ctx;
+        if !self
+            .diagnostics_slices
+            .drive(&mut run.sim, building::frame_budget_s(interval_s))
+        {
+            ctx.request_repaint();
+            return;
+        }
         #[cfg(not(target_arch = "wasm32"))]
         {
             if let Some((g, rx)) = &self.diagnostics_worker
@@ -317,6 +339,7 @@ impl RkhsMracApp {
             .default_size(300.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
+                    build_progress_ui(ui, self.workbench.build_progress());
                     dismiss = notice_ui(ui, self.workbench.notice());
                     let cx = ControlsContext {
                         diagnostics: self.current_diagnostics(),
@@ -414,6 +437,7 @@ fn current_diagnostics<'a>(
 
 impl eframe::App for RkhsMracApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let t0 = Instant::now();
         if !self.styled {
             // Here rather than in `new` so every way of creating the app (tests too) gets it.
             theme::apply(ui.ctx());
@@ -424,8 +448,11 @@ impl eframe::App for RkhsMracApp {
             self.cameras = ViewCameras::default();
         }
         self.shortcuts_open ^= keys.toggle_overlay;
+        let interval_s = ui.input(|i| f64::from(i.unstable_dt));
+        self.builder
+            .drive(&mut self.workbench, ui.ctx(), interval_s);
         self.advance(ui, frame);
-        self.refresh_diagnostics(ui.ctx());
+        self.refresh_diagnostics(ui.ctx(), interval_s);
         let mut commands = keys.commands;
         egui::Panel::top("top_bar").show(ui, |ui| {
             commands.extend(top_bar::top_bar_ui(
@@ -457,6 +484,9 @@ impl eframe::App for RkhsMracApp {
         );
         for c in commands {
             self.apply(c);
+        }
+        if self.centers.dragging.is_some() {
+            self.stats.push_drag(t0.elapsed().as_secs_f32() * 1e3);
         }
     }
 

@@ -5,7 +5,8 @@
 //! With a compactly supported kernel (the Wendland functions) only the centres within one length
 //! scale of `x` contribute: [`RkhsTerm::kernel_vector_sparse`] lists those ("active") centres and
 //! everything downstream multiplies only them. A uniform grid over the centres
-//! ([`grid::CenterGrid`], for `N ≥ 64`) finds the candidates without checking all `N`, so one
+//! ([`grid::CenterGrid`], for `N ≥ 64`) finds the candidates without checking all `N`, and
+//! [`scan::Coords`] tests them four at a time (vectorised), so one
 //! evaluation costs `O(n_active)` for `k(x)` and `Θ̂ᵀ k(x)`, plus `O(N · n_active)` for
 //! `K⁻¹ k(x)` — only while the dead zone is open. With a global kernel (Gaussian, inverse
 //! multiquadric) every centre is active: there is no grid and no support test (a dense path,
@@ -21,11 +22,13 @@ pub mod grid;
 pub mod kernel;
 pub mod layout;
 pub mod moved;
+pub mod scan;
 
 use gram::{Gram, GramError};
 use grid::CenterGrid;
 use kernel::Kernel;
 use nalgebra::{DVector, Vector3};
+use scan::{Coords, Query};
 
 /// Largest number of centres supported ([`crate::limits::CENTERS`]): `K⁻¹` is dense (`N²`
 /// doubles: 32 MB at 2000) and its Cholesky inverse costs `O(N³)` at start-up (≈1 s at 2000
@@ -33,12 +36,24 @@ use nalgebra::{DVector, Vector3};
 pub const MAX_CENTERS: usize = crate::limits::CENTERS.max as usize;
 
 /// One entry of `k(v)` that can be nonzero: centre index and kernel value.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ActiveCenter {
     /// Index `i` of the centre.
     pub index: usize,
     /// `𝔎(v, ξ_i)` (> 0 for a compactly supported kernel; a global kernel lists every centre).
     pub value: f64,
+}
+
+/// How the active centres of a query are found.
+#[derive(Debug, Clone)]
+enum Search {
+    /// A global kernel: every centre is active, no support test.
+    Dense,
+    /// A compactly supported kernel and few centres (or a support that covers them all): every
+    /// centre is tested, in index order.
+    Linear(Coords),
+    /// A compactly supported kernel and a grid that prunes.
+    Grid(CenterGrid),
 }
 
 /// Centres, length scale, kernel and Gram inverse of a kernel term.
@@ -48,8 +63,8 @@ pub struct RkhsTerm {
     length_scale: f64,
     kernel: Kernel,
     gram: Gram,
-    /// Only for a compactly supported kernel (a global kernel has every centre active).
-    grid: Option<CenterGrid>,
+    /// Where the candidates of a query come from (rebuilt whenever the centres change).
+    search: Search,
     /// Centre moves so far ([`moved`]; picks the column its drift check rotates through).
     moves: u64,
 }
@@ -62,22 +77,24 @@ impl RkhsTerm {
         kernel: Kernel,
     ) -> Result<Self, GramError> {
         let gram = Gram::new(&centers, length_scale, kernel)?;
-        let grid = Self::grid_for(&centers, length_scale, kernel);
+        let search = Self::search_for(&centers, length_scale, kernel);
         Ok(Self {
             centers,
             length_scale,
             kernel,
             gram,
-            grid,
+            search,
             moves: 0,
         })
     }
 
-    fn grid_for(centers: &[Vector3<f64>], length_scale: f64, kernel: Kernel) -> Option<CenterGrid> {
-        if kernel.is_compactly_supported() {
-            CenterGrid::new(centers, length_scale)
+    fn search_for(centers: &[Vector3<f64>], length_scale: f64, kernel: Kernel) -> Search {
+        if !kernel.is_compactly_supported() {
+            Search::Dense
+        } else if let Some(grid) = CenterGrid::new(centers, length_scale) {
+            Search::Grid(grid)
         } else {
-            None
+            Search::Linear(Coords::new(centers, 0..centers.len() as u32))
         }
     }
 
@@ -115,50 +132,38 @@ impl RkhsTerm {
     /// `out`: with a compactly supported kernel the centres within one length scale of `v` (a
     /// centre at `σ` within rounding of 1 has `W < 1e−60` and may be left out), with a global
     /// kernel every centre.
+    ///
+    /// Compactly supported: the candidates (every centre, or the grid's runs) go through
+    /// [`Coords::scan`], the scalar recipe `d² = ‖v − ξ_i‖²`, kept iff `d² < ℓ²` and
+    /// `W(sqrt(d²)/ℓ) > 0`, vectorised; the grid's runs come in index order for a cube (checked,
+    /// sorted otherwise), so every sum over `out` runs as a linear scan's would.
     #[inline]
     pub fn kernel_vector_sparse(&self, v: &Vector3<f64>, out: &mut Vec<ActiveCenter>) {
         out.clear();
         let kernel = self.kernel;
         let ell = self.length_scale;
-        if !kernel.is_compactly_supported() {
-            out.extend(
-                self.centers
-                    .iter()
-                    .enumerate()
-                    .map(|(index, c)| ActiveCenter {
-                        index,
-                        value: kernel.value((v - c).norm() / ell),
-                    }),
-            );
-            return;
-        }
-        let l2 = ell * ell;
-        let value_at = |c: &Vector3<f64>| {
-            let d2 = (v - c).norm_squared();
-            if d2 < l2 {
-                kernel.value(d2.sqrt() / ell)
-            } else {
-                0.0
-            }
+        let query = Query {
+            v: *v,
+            length_scale: ell,
+            kernel,
         };
-        match &self.grid {
-            Some(grid) => {
-                // The candidates inside the support, then in index order: only the active ones
-                // are sorted (a few tens, where the 3×3×3 cells hold several times as many).
-                grid.for_each_candidate(v, |index| {
-                    let value = value_at(&self.centers[index]);
-                    if value > 0.0 {
-                        out.push(ActiveCenter { index, value });
-                    }
-                });
-                out.sort_unstable_by_key(|a| a.index);
+        match &self.search {
+            Search::Dense => {
+                out.extend(
+                    self.centers
+                        .iter()
+                        .enumerate()
+                        .map(|(index, c)| ActiveCenter {
+                            index,
+                            value: kernel.value((v - c).norm() / ell),
+                        }),
+                )
             }
-            None => {
-                for (index, c) in self.centers.iter().enumerate() {
-                    let value = value_at(c);
-                    if value > 0.0 {
-                        out.push(ActiveCenter { index, value });
-                    }
+            Search::Linear(coords) => coords.scan(0..coords.len(), &query, out),
+            Search::Grid(grid) => {
+                grid.for_each_run(v, ell, |run| grid.centers().scan(run, &query, out));
+                if !out.is_sorted_by_key(|a| a.index) {
+                    out.sort_unstable_by_key(|a| a.index);
                 }
             }
         }
@@ -241,15 +246,139 @@ impl RkhsTerm {
     }
 
     /// Appends a centre with the Gram matrix and inverse of the grown set (see
-    /// [`bordered`]); rebuilds the grid.
+    /// [`bordered`]); rebuilds the search structure (grid).
     fn push_center(&mut self, center: Vector3<f64>, gram: Gram) {
         self.centers.push(center);
         self.gram = gram;
-        self.grid = Self::grid_for(&self.centers, self.length_scale, self.kernel);
+        self.search = Self::search_for(&self.centers, self.length_scale, self.kernel);
     }
 
     /// Room for `additional` more centres without reallocating the centre list.
     pub fn reserve(&mut self, additional: usize) {
         self.centers.reserve(additional);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The linear scan `kernel_vector_sparse` ran before the grid and [`scan`]: every centre in
+    /// index order, `d² = ‖v − ξ‖²`, kept iff `d² < ℓ²` and `W(sqrt(d²)/ℓ) > 0`.
+    fn linear_scan(term: &RkhsTerm, v: &Vector3<f64>) -> Vec<(usize, u64)> {
+        let ell = term.length_scale();
+        let mut out = Vec::new();
+        for (index, c) in term.centers().iter().enumerate() {
+            let d2 = (v - c).norm_squared();
+            let value = if d2 < ell * ell {
+                term.kernel().value(d2.sqrt() / ell)
+            } else {
+                0.0
+            };
+            if value > 0.0 {
+                out.push((index, value.to_bits()));
+            }
+        }
+        out
+    }
+
+    fn active_bits(
+        term: &RkhsTerm,
+        v: &Vector3<f64>,
+        out: &mut Vec<ActiveCenter>,
+    ) -> Vec<(usize, u64)> {
+        term.kernel_vector_sparse(v, out);
+        out.iter().map(|a| (a.index, a.value.to_bits())).collect()
+    }
+
+    fn rnd(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    fn cloud(seed: &mut u64, n: usize, min_gap: f64) -> Vec<Vector3<f64>> {
+        let mut centers: Vec<Vector3<f64>> = Vec::new();
+        while centers.len() < n {
+            let c = Vector3::new(rnd(seed), rnd(seed), 0.6 * rnd(seed));
+            if centers.iter().all(|d| (c - d).norm() > min_gap) {
+                centers.push(c);
+            }
+        }
+        centers
+    }
+
+    #[test]
+    fn random_clouds_give_the_linear_scans_active_set_in_its_order_bit_for_bit() {
+        let mut seed = 17u64;
+        let mut out = Vec::new();
+        for (n, ell, kernel) in [
+            (40, 0.7, Kernel::Wendland31),
+            (64, 0.5, Kernel::Wendland32),
+            (150, 0.35, Kernel::Wendland33),
+            (300, 0.3, Kernel::Wendland31),
+        ] {
+            let term = RkhsTerm::new(cloud(&mut seed, n, 0.05), ell, kernel).expect("a term");
+            for q in 0..1500 {
+                let v = if q % 5 == 0 {
+                    // At a centre, and one ulp-sized step off it.
+                    term.centers()[q % n] + Vector3::repeat(f64::EPSILON * (q % 3) as f64)
+                } else {
+                    Vector3::new(1.2 * rnd(&mut seed), 1.2 * rnd(&mut seed), rnd(&mut seed))
+                };
+                assert_eq!(
+                    active_bits(&term, &v, &mut out),
+                    linear_scan(&term, &v),
+                    "N = {n}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_cube_on_cell_boundaries_gives_the_linear_scan() {
+        // ℓ = 2 × spacing: cells of ℓ/2 = one spacing, so every centre is on a cell boundary.
+        for n in [6usize, 7, 10] {
+            let s = 0.8 / (n - 1) as f64;
+            let config = crate::scenario::CubeConfig {
+                n_per_axis: n as u32,
+                spacing: s,
+                ..Default::default()
+            };
+            let term = RkhsTerm::new(layout::cube_centers(&config), 2.0 * s, Kernel::Wendland31)
+                .expect("a term");
+            assert!(matches!(term.search, Search::Grid(_)), "n = {n}");
+            let mut out = Vec::new();
+            let mut seed = n as u64;
+            for (q, c) in term.centers().iter().enumerate() {
+                let half = Vector3::repeat(0.5 * s * (q % 2) as f64);
+                for v in [*c, c + half, c + Vector3::new(rnd(&mut seed), 0.0, 0.0) * s] {
+                    assert_eq!(active_bits(&term, &v, &mut out), linear_scan(&term, &v));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_growing_set_keeps_the_linear_scans_active_set() {
+        // Online growth (§22) from below the grid threshold to well above it.
+        let mut seed = 29u64;
+        let start = cloud(&mut seed, 40, 0.08);
+        let mut term = RkhsTerm::new(start, 0.4, Kernel::Wendland32).expect("a term");
+        let mut out = Vec::new();
+        let mut appended = 0;
+        while term.len() < 200 {
+            let v = Vector3::new(rnd(&mut seed), rnd(&mut seed), 0.6 * rnd(&mut seed));
+            let border = term.border(&v);
+            if border.power_function() > 0.2 && term.append_center(v, &border).is_ok() {
+                appended += 1;
+            }
+            let probe = Vector3::new(rnd(&mut seed), rnd(&mut seed), 0.6 * rnd(&mut seed));
+            for p in [v, probe] {
+                assert_eq!(active_bits(&term, &p, &mut out), linear_scan(&term, &p));
+            }
+        }
+        assert!(appended >= 160 && matches!(term.search, Search::Grid(_)));
     }
 }

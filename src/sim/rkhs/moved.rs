@@ -120,8 +120,8 @@ impl RkhsTerm {
         let old_column = self.set_gram_row_and_column(index);
         let old_inverse = std::mem::replace(&mut self.gram.inverse, inverse);
         let old_grid = std::mem::replace(
-            &mut self.grid,
-            Self::grid_for(&self.centers, self.length_scale, self.kernel),
+            &mut self.search,
+            Self::search_for(&self.centers, self.length_scale, self.kernel),
         );
         let n = self.len();
         let most_changed = (0..n)
@@ -146,7 +146,7 @@ impl RkhsTerm {
             self.gram.matrix[(index, i)] = k;
         }
         self.gram.inverse = old_inverse;
-        self.grid = old_grid;
+        self.search = old_grid;
         self.relocate_center_fresh(index, position)?;
         Ok(Refresh::Refactorised)
     }

@@ -5,12 +5,21 @@
 #
 # Builds the headless CLI (`--no-default-features`) natively and for wasm32-wasip1, then runs
 # each scenario of benches/scenarios/ with `rkhs-mrac run`, natively and under node's built-in
-# WASI (scripts/wasi-run.mjs) — with node's default tiering and with TurboFan from the start —
-# alternating the sides REPS times, and prints per scenario the median normalized run time of
-# each side and the ratios to native. Both numbers are the CLI's own
+# WASI (scripts/wasi-run.mjs), alternating the sides REPS times, and prints per scenario the
+# median normalized run time of each side and the ratios to native. Both numbers are the CLI's own
 # `metrics.normalized_run_time` (wall time of the integration loop / simulated time; set-up and
 # diagnostics are not timed), so both sides time the same loop. The results of the two sides are
 # compared too (steady-state error; they differ only in libm's last digits).
+#
+# Two wasm columns, both with node's default tiering (Liftoff first, TurboFan for hot functions
+# later, in the background):
+#   wasm       a fresh node process: a 40 s run lasts only 50–200 ms of wall time, much of it
+#              before V8 has moved the hot functions to TurboFan — what the first second of a
+#              page feels like;
+#   wasm-warm  the same run once more in the same process, on a fresh instance of the same
+#              compiled module (`wasi-run.mjs --warm 1`): V8 keeps the tiered-up code, so this is
+#              the code a page runs for the minutes it is open. **The target of issue 11
+#              (wasm/native ≤ 1.25) is judged on this column** (`warm/native`).
 #
 # Environment:
 #   WASM_PROFILE    cargo profile of the wasm build (default `release`; `web` is the page's)
@@ -77,29 +86,29 @@ metrics() {
 median() { sort -g | awk '{ x[NR] = $1 } END { print (NR % 2) ? x[(NR + 1) / 2] : (x[NR / 2] + x[NR / 2 + 1]) / 2 }'; }
 
 echo "==> $reps repetitions per scenario and side, alternating; node $(node --version), $(rustc --version | cut -d' ' -f1-2)"
-echo "    wasm = node's default tiering (Liftoff first, TurboFan for hot functions later, in the"
-echo "    background); wasm-tf = node --no-liftoff (TurboFan from the start: the code a page runs"
-echo "    once it has been open for a few seconds). Medians of normalized run time."
+echo "    wasm = a fresh node process (default tiering: Liftoff first, TurboFan later); wasm-warm ="
+echo "    the same run again in that process, on the tiered-up module (what an open page runs; the"
+echo "    ≤ 1.25 target is judged on warm/native). Medians of normalized run time."
 echo
-printf '%-32s %10s %10s %10s %12s %12s %13s\n' scenario native wasm wasm-tf wasm/native wasm-tf/nat "|Δ sse|/sse"
+printf '%-32s %10s %10s %10s %12s %12s %13s\n' scenario native wasm wasm-warm wasm/native warm/native "|Δ sse|/sse"
 for file in "${scenarios[@]}"; do
     abs="$(cd "$(dirname "$file")" && pwd)/$(basename "$file")"
     dir="$(dirname "$abs")"
     name="$(node -p 'JSON.parse(require("fs").readFileSync(process.argv[1], "utf8")).name' "$abs")"
-    native_times=() wasm_times=() tf_times=() native_sse="" wasm_sse=""
+    native_times=() wasm_times=() warm_times=() native_sse="" wasm_sse=""
     for ((i = 0; i < reps; i++)); do
         read -r t native_sse < <("$native" run "$abs" | metrics)
         native_times+=("$t")
         read -r t wasm_sse < <(node scripts/wasi-run.mjs --dir "$dir" "$wasm" run "$abs" | metrics)
         wasm_times+=("$t")
-        read -r t _ < <(node --no-liftoff scripts/wasi-run.mjs --dir "$dir" "$wasm" run "$abs" | metrics)
-        tf_times+=("$t")
+        read -r t _ < <(node scripts/wasi-run.mjs --warm 1 --dir "$dir" "$wasm" run "$abs" | metrics)
+        warm_times+=("$t")
     done
     awk -v name="$name" -v n="$(printf '%s\n' "${native_times[@]}" | median)" \
-        -v w="$(printf '%s\n' "${wasm_times[@]}" | median)" -v tf="$(printf '%s\n' "${tf_times[@]}" | median)" \
+        -v w="$(printf '%s\n' "${wasm_times[@]}" | median)" -v warm="$(printf '%s\n' "${warm_times[@]}" | median)" \
         -v sn="$native_sse" -v sw="$wasm_sse" 'BEGIN {
         d = sn - sw; if (d < 0) d = -d
-        printf "%-32s %10.3e %10.3e %10.3e %12.2f %12.2f %13.1e\n", name, n, w, tf, w / n, tf / n, d / sn
+        printf "%-32s %10.3e %10.3e %10.3e %12.2f %12.2f %13.1e\n", name, n, w, warm, w / n, warm / n, d / sn
     }'
 done
 echo "(load average at the end: $(cut -d' ' -f1-3 /proc/loadavg); above ~1 the other processes on the machine disturb the numbers)"

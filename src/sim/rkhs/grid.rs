@@ -159,6 +159,7 @@ impl CenterGrid {
     /// Calls `f` with runs (ranges into [`CenterGrid::centers`]) that together hold every centre
     /// within `length_scale` of `v` (each centre at most once): one run per column of cells
     /// `(x, y)` the ball reaches, over the z-cells it reaches there. Nothing for a NaN `v`.
+    #[inline]
     pub fn for_each_run(
         &self,
         v: &Vector3<f64>,

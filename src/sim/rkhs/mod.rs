@@ -140,7 +140,18 @@ impl RkhsTerm {
     #[inline]
     pub fn kernel_vector_sparse(&self, v: &Vector3<f64>, out: &mut Vec<ActiveCenter>) {
         out.clear();
-        let kernel = self.kernel;
+        // The kernel dispatched once per query: each arm is the whole search with a constant
+        // kernel (the scan inlined into the grid's run loop).
+        match self.kernel {
+            Kernel::Wendland31 => self.sparse_with(v, out, Kernel::Wendland31),
+            Kernel::Wendland32 => self.sparse_with(v, out, Kernel::Wendland32),
+            Kernel::Wendland33 => self.sparse_with(v, out, Kernel::Wendland33),
+            k => self.sparse_with(v, out, k),
+        }
+    }
+
+    #[inline(always)]
+    fn sparse_with(&self, v: &Vector3<f64>, out: &mut Vec<ActiveCenter>, kernel: Kernel) {
         let ell = self.length_scale;
         let query = Query {
             v: *v,
@@ -159,9 +170,10 @@ impl RkhsTerm {
                         }),
                 )
             }
-            Search::Linear(coords) => coords.scan(0..coords.len(), &query, out),
+            Search::Linear(coords) => coords.scan_with(0..coords.len(), &query, out, kernel),
             Search::Grid(grid) => {
-                grid.for_each_run(v, ell, |run| grid.centers().scan(run, &query, out));
+                let coords = grid.centers();
+                grid.for_each_run(v, ell, |run| coords.scan_with(run, &query, out, kernel));
                 if !out.is_sorted_by_key(|a| a.index) {
                     out.sort_unstable_by_key(|a| a.index);
                 }

@@ -78,8 +78,18 @@ impl Coords {
         }
     }
 
+    /// [`Coords::scan`] with the kernel `w` (which must be `q.kernel`) passed as a value the
+    /// caller makes a constant: inlined into a caller that dispatches on the kernel once per
+    /// query, not once per run.
     #[inline(always)]
-    fn scan_with(&self, range: Range<usize>, q: &Query, out: &mut Vec<ActiveCenter>, w: Kernel) {
+    pub fn scan_with(
+        &self,
+        range: Range<usize>,
+        q: &Query,
+        out: &mut Vec<ActiveCenter>,
+        w: Kernel,
+    ) {
+        debug_assert_eq!(w, q.kernel);
         let index = &self.index[range.clone()];
         let (xs, ys, zs) = (
             &self.x[range.clone()],

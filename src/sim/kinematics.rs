@@ -2,6 +2,7 @@
 //!
 //! Inertial frame North-East-Down, body z axis down, 3-2-1 Euler angles `η = [φ, θ, ψ]`.
 
+use super::trig::sin_cos;
 use nalgebra::{Matrix3, Vector3};
 
 /// Sines and cosines of the Euler angles, computed once per evaluation and shared by every
@@ -20,9 +21,9 @@ impl EulerTrig {
     /// `sin`, `cos` of `φ, θ, ψ`.
     #[inline]
     pub fn new(eta: &Vector3<f64>) -> Self {
-        let (sf, cf) = eta.x.sin_cos();
-        let (st, ct) = eta.y.sin_cos();
-        let (sp, cp) = eta.z.sin_cos();
+        let (sf, cf) = sin_cos(eta.x);
+        let (st, ct) = sin_cos(eta.y);
+        let (sp, cp) = sin_cos(eta.z);
         Self {
             sf,
             cf,

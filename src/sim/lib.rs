@@ -36,6 +36,7 @@ pub mod simulation;
 pub mod sweep;
 pub mod thrust;
 pub mod trajectory;
+pub mod trig;
 
 pub use metrics::{Metrics, StaticDiagnostics};
 pub use result::{RunResult, run, run_while};

@@ -1,5 +1,6 @@
 //! Thrust magnitude and desired attitude from the virtual control (SPEC §8).
 
+use super::trig::sin_cos;
 use nalgebra::Vector3;
 
 /// Thrust and attitude command realising a virtual control `μ`.
@@ -28,7 +29,7 @@ pub fn invert(
         mass_estimate_kg,
         gravity_mps2,
         yaw_rad,
-        yaw_rad.sin_cos(),
+        sin_cos(yaw_rad),
     )
 }
 

@@ -1,6 +1,7 @@
 //! User trajectory `r_u(t)`, `v_u(t)`, `a_u(t)` and yaw `ψ_u` (SPEC §5), all analytic.
 
 use super::scenario::{TrajectoryConfig, TrajectoryKind};
+use super::trig::sin_cos;
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
@@ -61,7 +62,7 @@ impl Trajectory {
     /// `r_u, v_u, a_u` at `t` (SPEC eqs. 5.1–5.3).
     pub fn at(&self, t: f64) -> TrajectoryPoint {
         let (rt, h, w) = (self.radius_m, self.height_m, self.omega_radps);
-        let (s, c) = (w * t).sin_cos();
+        let (s, c) = sin_cos(w * t);
         match self.kind {
             TrajectoryKind::Loop => TrajectoryPoint {
                 position_m: Vector3::new(rt * s, rt * (1.0 - c), -h * (1.0 - c) / 2.0),
@@ -73,7 +74,7 @@ impl Trajectory {
                 ),
             },
             TrajectoryKind::FigureEight => {
-                let (s2, c2) = (2.0 * w * t).sin_cos();
+                let (s2, c2) = sin_cos(2.0 * w * t);
                 TrajectoryPoint {
                     position_m: Vector3::new(rt * s, (rt / 2.0) * s2, -h * (1.0 - c) / 2.0),
                     velocity_mps: Vector3::new(rt * w * c, rt * w * c2, -h * w * s / 2.0),

@@ -135,7 +135,7 @@ impl ClosedLoop {
             inner_kernel_gamma: ir.gamma,
             actuators: Actuators::from_config(&scenario.actuators),
             growth,
-            yaw_sin_cos: scenario.trajectory.yaw_rad.sin_cos(),
+            yaw_sin_cos: crate::trig::sin_cos(scenario.trajectory.yaw_rad),
         })
     }
 

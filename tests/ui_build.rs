@@ -41,7 +41,8 @@ fn a_thousand_centres_build_behind_a_progress_bar() {
     );
     assert!(frame < Duration::from_millis(400), "a frame took {frame:?}");
     assert_eq!(cube_centres(&h), 27, "the old runs stay meanwhile");
-    h.get_by_label_contains("Rebuilding the runs' models (Gram inverse, N = 1000): ");
+    h.get_by_label("Rebuilding the runs' models");
+    h.get_by_label_contains("Gram inverse, N = 1000: ");
     let p = h.state().workbench().build_progress().expect("pending");
     assert!((0.0..1.0).contains(&p.fraction), "{p:?}");
     let t0 = Instant::now();
@@ -55,5 +56,9 @@ fn a_thousand_centres_build_behind_a_progress_bar() {
     assert!(
         h.query_by_label_contains("Gram inverse, N =").is_none(),
         "the progress bar is gone"
+    );
+    assert!(
+        h.query_by_label("Rebuilding the runs' models").is_none(),
+        "and so is its label"
     );
 }

@@ -5,9 +5,13 @@ use super::{labels, theme};
 use crate::egui;
 use crate::workbench::BuildProgress;
 
-/// Draws the progress bar of the pending build, if there is one.
+/// Draws the progress of the pending build, if there is one: what is built on a line of its own
+/// (it wraps in a narrow panel), then the bar with the size and the fraction, which must stay
+/// readable at the panel's narrowest.
 pub fn build_progress_ui(ui: &mut egui::Ui, progress: Option<BuildProgress>) {
     let Some(p) = progress else { return };
+    ui.label(labels::build_label(p.kind))
+        .on_hover_text(labels::BUILD_HINT);
     ui.add(
         egui::ProgressBar::new(p.fraction as f32)
             .text(labels::build_progress_text(&p))

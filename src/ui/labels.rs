@@ -147,11 +147,11 @@ pub fn build_label(kind: BuildKind) -> &'static str {
     }
 }
 
-/// The progress indicator's text: what is built, for how many centres, how far.
+/// The progress bar's text: for how many centres, how far (what is built is the line above it,
+/// [`build_label`]); short enough for the controls panel at its narrowest.
 pub fn build_progress_text(p: &BuildProgress) -> String {
     format!(
-        "{} (Gram inverse, N = {}): {:.0} %",
-        build_label(p.kind),
+        "Gram inverse, N = {}: {:.0} %",
         p.centers,
         p.fraction * 100.0
     )

@@ -157,7 +157,7 @@ impl Workbench {
             RunControl::SetCompared(spec, true) => self.add_compared(spec),
             RunControl::SetCompared(spec, false) => self.remove_compared(&spec.id()),
             RunControl::ApplyPreset(preset) => {
-                let before = self.snapshot();
+                let before = Some(self.before());
                 self.settings
                     .adopt(preset.setup_from(&self.settings.scenario));
                 let done = Some("preset applied; runs restarted".to_owned());
@@ -181,12 +181,6 @@ impl Workbench {
 
     fn warn(&mut self, text: String) {
         self.notice = Some(Notice::warning(text));
-    }
-
-    /// The settings of the runs on screen, for a build to restore if it is refused.
-    fn snapshot(&self) -> Option<(Scenario, Vec<RunSpec>, RunId)> {
-        let s = &self.settings;
-        Some((s.scenario.clone(), s.compare.clone(), s.focus.clone()))
     }
 
     /// Builds every run of the settings in this frame (the start-up, before any frame is shown:
@@ -234,7 +228,7 @@ impl Workbench {
     /// Replaces the edited scenario and restarts every run; a scenario a run refuses changes
     /// nothing. `what` names the source in the notice ("scenario loaded", "shared link loaded").
     fn load_scenario(&mut self, scenario: Scenario, kind: BuildKind, what: &str) {
-        let before = self.snapshot();
+        let before = Some(self.before());
         let old = std::mem::replace(&mut self.settings.scenario, scenario);
         let done = Some(format!("{what}; runs restarted"));
         let specs = self.settings.compare.clone();
@@ -257,7 +251,7 @@ impl Workbench {
     /// state layout changes. Refused as a whole (nothing changes) if any run rejects it: every
     /// run's model is built (a [`pending`] build) before any run is touched.
     fn change_scenario(&mut self, scenario: Scenario) {
-        let before = self.snapshot();
+        let before = Some(self.before());
         let old = std::mem::replace(&mut self.settings.scenario, scenario);
         let specs = self.runs.iter().map(|r| r.spec.clone()).collect();
         let refused = "change refused: ";
@@ -273,7 +267,7 @@ impl Workbench {
         if self.settings.compare.iter().any(|s| s.has_id(&id)) {
             return;
         }
-        let before = self.snapshot();
+        let before = Some(self.before());
         self.settings.compare.push(spec.clone());
         let refused = "cannot fly ";
         if let Err(e) = self.start_build(BuildKind::AddRun, Plan::Add, refused, vec![spec], before)

@@ -83,7 +83,7 @@ pub(super) enum Plan {
 
 /// The settings of the runs on screen, restored if the build is refused.
 #[derive(Debug, Clone)]
-struct Before {
+pub(super) struct Before {
     scenario: Scenario,
     compare: Vec<RunSpec>,
     focus: RunId,
@@ -294,7 +294,7 @@ impl Workbench {
         plan: Plan,
         refused: &'static str,
         specs: Vec<RunSpec>,
-        before: Option<(Scenario, Vec<RunSpec>, RunId)>,
+        before: Option<Before>,
     ) -> Result<(), String> {
         let (kind, plan, specs) = match (&self.pending, plan) {
             (None, plan) => (kind, plan, specs),
@@ -309,11 +309,7 @@ impl Workbench {
         };
         let before = match (&self.pending, before) {
             (Some(p), _) => p.before.clone(),
-            (None, Some((scenario, compare, focus))) => Before {
-                scenario,
-                compare,
-                focus,
-            },
+            (None, Some(before)) => before,
             (None, None) => self.before(),
         };
         let mut slots = Vec::with_capacity(specs.len());
@@ -353,7 +349,8 @@ impl Workbench {
         Ok(())
     }
 
-    fn before(&self) -> Before {
+    /// The settings of the runs on screen, for a refused build to restore.
+    pub(super) fn before(&self) -> Before {
         Before {
             scenario: self.settings.scenario.clone(),
             compare: self.settings.compare.clone(),

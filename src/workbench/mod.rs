@@ -36,9 +36,8 @@ pub use presets::{LEARNING_DEAD_ZONE, Preset, Setup};
 pub use run::{Run, RunId, RunSpec};
 pub use settings::{DEFAULT_SPEED, SPEED_RANGE, Settings};
 
-use crate::sim::history::DEFAULT_CAPACITY;
 use crate::sim::scenario::{Scenario, ScenarioError};
-use crate::sim::{Simulation, Status};
+use crate::sim::{Prepared, Status};
 use pending::{PendingBuild, Plan};
 
 /// Fixed steps one run may take per frame: bounds the frame time whatever the speed setting.
@@ -192,11 +191,8 @@ impl Workbench {
             .iter()
             .map(|spec| {
                 self.scenario_for(spec)
-                    .and_then(Simulation::new)
-                    .map(|sim| Run {
-                        sim: sim.with_history(DEFAULT_CAPACITY),
-                        spec: spec.clone(),
-                    })
+                    .and_then(Prepared::new)
+                    .map(|prepared| pending::fly(spec.clone(), prepared))
                     .map_err(|e| format!("{}: {e}", spec.id()))
             })
             .collect::<Result<Vec<_>, _>>()?;

@@ -418,7 +418,7 @@ impl Workbench {
 }
 
 /// A run of `spec` from its built model, recording the history the plots draw.
-fn fly(spec: RunSpec, prepared: Prepared) -> Run {
+pub(super) fn fly(spec: RunSpec, prepared: Prepared) -> Run {
     Run {
         sim: Simulation::from_prepared(prepared).with_history(DEFAULT_CAPACITY),
         spec,

@@ -2,6 +2,7 @@
 //! supersedes it, a refusal keeps the runs, progress only grows and reaches 1, and the runs it
 //! builds are those of the synchronous build, bit for bit — whichever driver ran it.
 use super::*;
+use crate::sim::Simulation;
 use crate::sim::rkhs::kernel::Kernel;
 use crate::sim::scenario::ControllerKind;
 
